@@ -107,29 +107,30 @@ def evolve(evaluate, n_bits: int, generations: int, seed: int, ga: GA = GA(),
            map=map, start=None, on_generation=None):
     """The generation loop of §3.2, in plain sight.
 
-    evaluate(genome, generation) -> fitness; it is run through `map` (plain `map`, or a
-    process pool's `map` for several cores; it must be a picklable, module-level function
-    for the latter). `start` = (generation, population) resumes a run. After every
-    generation `on_generation(generation, population, fitnesses)` is called, before the
-    population is replaced, so a caller can log and checkpoint. Returns the final
-    (population, fitnesses).
+    evaluate(genome, generation=g) returns the fitness, or a tuple whose first item is the
+    fitness (the rest, such as the number of grasps, is passed on). It is run through
+    `map`: plain `map`, or a process pool's `map` for several cores (then `evaluate` must
+    be picklable: a module-level function or a partial of one). `start` = (generation,
+    population) resumes a run. After every generation `on_generation(generation,
+    population, results, next_population)` is called, so a caller can log and checkpoint.
+    Returns the last population evaluated and its results.
     """
     if start is None:
-        generation, population = 0, random_population(np.random.default_rng([seed, 0, 1]),
-                                                      ga.population, n_bits)
+        generation = 0
+        population = random_population(np.random.default_rng([seed, 0, 1]), ga.population, n_bits)
     else:
         generation, population = start
         population = np.asarray(population, dtype=np.uint8)
         if population.shape != (ga.population, n_bits):
             raise ValueError(f"population to resume has shape {population.shape}, expected "
                              f"{(ga.population, n_bits)}")
-    fitnesses = None
+    evaluated, results = population, None
     while generation < generations:
-        fitnesses = np.asarray(list(map(partial(evaluate, generation=generation), population)),
-                               dtype=float)                              # evaluate everyone
+        results = list(map(partial(evaluate, generation=generation), population))  # evaluate
+        fitnesses = [r[0] if isinstance(r, tuple) else r for r in results]
+        parents = select(fitnesses, ga.parents)                                  # the 20 best
+        children = reproduce(population, parents, ga, generation_rng(seed, generation))  # 5 each
         if on_generation is not None:
-            on_generation(generation, population, fitnesses)
-        parents = select(fitnesses, ga.parents)                          # the 20 best
-        population = reproduce(population, parents, ga, generation_rng(seed, generation))
-        generation += 1                                                  # 5 copies each
-    return population, fitnesses
+            on_generation(generation, population, results, children)
+        evaluated, population, generation = population, children, generation + 1
+    return evaluated, results

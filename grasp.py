@@ -10,6 +10,18 @@ Frame: the paper's own. Y is up, the plane is y = 0, metres, kilograms, seconds,
 """
 from __future__ import annotations
 
+import argparse
+import csv
+import dataclasses
+import functools
+import hashlib
+import io
+import json
+import multiprocessing
+import os
+import shutil
+import sys
+import time
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,6 +29,9 @@ from pathlib import Path
 import numpy as np
 import pybullet
 from pybullet_utils.bullet_client import BulletClient
+
+import ga
+import network
 
 # ----------------------------------------------------------------------------------------
 # The paper's numbers (§3.1, §3.2)
@@ -146,7 +161,7 @@ class World:
         c.changeDynamics(self.plane, -1, lateralFriction=mu)
         for j, angle in enumerate(INITIAL_POSTURE_DEG):      # §3.2 initial posture, at rest
             c.resetJointState(self.robot, j, math.radians(angle), 0.0)
-        self.object = None if trial is None else self.add_object(trial)
+        self.object = None if trial is None else self.add_object(trial)   # None: no object
 
     def add_object(self, trial: Trial) -> int:
         c = self.client
@@ -235,6 +250,8 @@ class World:
                                               targetVelocities=speeds, forces=self.forces)
 
     def object_height(self) -> float:
+        if self.object is None:
+            return float("nan")
         return self.client.getBasePositionAndOrientation(self.object)[0][1]
 
 
@@ -249,9 +266,10 @@ class Outcome:
     path: list = field(default_factory=list)   # palm positions per step, if asked for
 
 
-def run_trial(world: World, controller, trial: Trial, steps: int, remove_at: int,
+def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_at: int,
               sensors: int = 6, record_path: bool = False) -> Outcome:
-    """Run one trial of `controller` (sensor list -> 9 outputs in [0, 1]) on `trial`."""
+    """Run one trial of `controller` (sensor list -> 9 outputs in [0, 1]) on `trial`
+    (None: no object at all). `sensors` is 6 (§3.1) or 11 (§4.3) contact sensors."""
     world.build(trial)
     nc = 0
     on_object = set()
@@ -311,3 +329,568 @@ class Keyframes:
             angles = [x0 + f * (x1 - x0) for x0, x1 in zip(a0, a1)]
         return [min(1.0, max(0.0, (a - lo) / (hi - lo)))
                 for a, (lo, hi) in zip(angles, JOINT_RANGES_DEG)]
+
+
+# ----------------------------------------------------------------------------------------
+# The experiments (§4.1, §4.2, §4.3): one table, from which --help draws its text too
+# ----------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Experiment:
+    section: str
+    title: str
+    trials: int                 # trials per individual
+    steps: int                  # steps per trial
+    remove_at: int              # the plane is removed after this many steps
+    generations: int
+    sensors: int                # contact sensors: 6 (§3.1) or 11 (§4.3)
+    hidden: int                 # internal neurons: 0 (§3.2) or 4 (§4.3)
+    figure: int                 # the paper's figure of test success per generation
+    paper_result: str
+    replications: int = 10      # §3.2
+    population: int = 100       # §3.2
+    test_trials: int = 100      # each generation's best is tested on these (Figures 4, 7, 10)
+
+
+EXPERIMENTS = {
+    "4.1": Experiment("4.1", "cubes (side 15-20 cm) and spheres (radius 10-15 cm)",
+                      trials=20, steps=800, remove_at=700, generations=50, sensors=6,
+                      hidden=0, figure=4, paper_result="best run 100%, mean of 10 up to 83.6%"),
+    "4.2": Experiment("4.2", "bars 15 x 15 x 50 cm at any orientation",
+                      trials=30, steps=1000, remove_at=900, generations=100, sensors=6,
+                      hidden=0, figure=7, paper_result="best run 97%, mean of 10 up to 76.4%"),
+    "4.3": Experiment("4.3", "20 cm cubes anywhere in x 0.75-1.25 m, z -0.5-0.5 m",
+                      trials=20, steps=800, remove_at=700, generations=150, sensors=11,
+                      hidden=4, figure=10, paper_result="best run up to 89%"),
+}
+
+
+def draw_trials(section: str, rng: np.random.Generator, n: int) -> list:
+    """The trial conditions of §4.1, §4.2 or §4.3, drawn from `rng`."""
+    trials = []
+    for k in range(n):
+        if section == "4.1":        # half cubes, half spheres (§4.1: 10 + 10 of 20)
+            density, yaw = rng.uniform(100, 500), rng.uniform(0, 90)
+            if k < n // 2:
+                trials.append(Trial("cube", (rng.uniform(0.15, 0.20),), density, yaw))
+            else:
+                trials.append(Trial("sphere", (rng.uniform(0.10, 0.15),), density, yaw))
+        elif section == "4.2":      # §4.2: centre (1.0, 0.075, 0), yaw 0-180, 100-200 kg/m^3
+            trials.append(Trial("bar", (0.15, 0.15, 0.50), rng.uniform(100, 200),
+                                rng.uniform(0, 180)))
+        elif section == "4.3":      # §4.3: x 0.75-1.25, z -0.5-0.5, yaw 0-90, 100-500 kg/m^3
+            trials.append(Trial("cube", (0.20,), rng.uniform(100, 500), rng.uniform(0, 90),
+                                x=rng.uniform(0.75, 1.25), z=rng.uniform(-0.5, 0.5)))
+        else:
+            raise ValueError(f"unknown experiment {section!r}: use one of {', '.join(EXPERIMENTS)}")
+    return trials
+
+
+TEST_SEED = 2004    # A6: the 100 test trials are the same for every generation and replication
+
+
+def training_trials(setup, generation: int) -> list:
+    """A6: every individual of a generation meets the same trials, new ones each generation."""
+    return draw_trials(setup.exp, np.random.default_rng([setup.seed, generation, 2]), setup.trials)
+
+
+def test_trials(exp: str, n: int) -> list:
+    return draw_trials(exp, np.random.default_rng([TEST_SEED]), n)
+
+
+@dataclass(frozen=True)
+class Setup:
+    """Every setting of one replication (written to config.json; resumes must match)."""
+    exp: str
+    seed: int
+    generations: int
+    population: int
+    parents: int
+    trials: int
+    test_trials: int
+    steps: int
+    remove_at: int
+    physics: Physics = Physics()
+    mutation: float = 0.02
+    elitism: bool = False
+
+    @property
+    def experiment(self) -> Experiment:
+        return EXPERIMENTS[self.exp]
+
+    @property
+    def architecture(self):
+        e = self.experiment
+        return network.Architecture(n_inputs=9 + e.sensors, n_hidden=e.hidden)
+
+    @property
+    def genome_bits(self) -> int:
+        return self.architecture.n_params * ga.BITS
+
+
+@functools.lru_cache(maxsize=4)
+def world_for(physics: Physics) -> World:
+    """One World per process and physics (workers build their own: bullet3 #4152)."""
+    return World(physics)
+
+
+def controller_for(setup: Setup, genome):
+    arch = setup.architecture
+    return network.Network(arch, ga.decode(genome, arch.ranges()))
+
+
+def evaluate(genome, generation: int, setup: Setup):
+    """Fitness of one genome on its generation's trials (§3.2): (fitness, grasps)."""
+    world, net = world_for(setup.physics), controller_for(setup, genome)
+    grasps = touches = 0
+    for trial in training_trials(setup, generation):
+        net.reset()
+        out = run_trial(world, net, trial, setup.steps, setup.remove_at, setup.experiment.sensors)
+        grasps += out.grasped
+        touches += out.touches
+    return fitness(grasps, touches), grasps
+
+
+def test_one(index: int, genome, setup: Setup) -> int:
+    """GP of `genome` on test trial `index` (Figures 4, 7, 10)."""
+    trial = test_trials(setup.exp, setup.test_trials)[index]
+    net = controller_for(setup, genome)
+    out = run_trial(world_for(setup.physics), net, trial, setup.steps, setup.remove_at,
+                    setup.experiment.sensors)
+    return out.grasped
+
+
+# ----------------------------------------------------------------------------------------
+# One replication on disk: config.json, stats.csv, genomes/, checkpoint.npz
+# ----------------------------------------------------------------------------------------
+STATS_HEADER = ("generation", "best_fitness", "mean_fitness", "best_grasps", "test_success",
+                "seconds")
+NOT_COMPARED = ("code_version",)        # a resume may run newer code (it is warned about)
+
+
+class UsageError(Exception):
+    """Bad input from the user: the message says what is wrong and what would be right."""
+
+
+def code_version() -> str:
+    digest = hashlib.sha256()
+    for name in ("grasp.py", "ga.py", "network.py", "robot.urdf"):
+        digest.update((Path(__file__).resolve().parent / name).read_bytes())
+    return digest.hexdigest()[:12]
+
+
+def setup_dict(setup: Setup) -> dict:
+    d = dataclasses.asdict(setup)
+    d["code_version"] = code_version()
+    return d
+
+
+def write_atomic(path: Path, write):
+    """Write through a temporary file and rename, so a stop never leaves half a file."""
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as f:
+        write(f)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def save_genome(path: Path, genome, setup: Setup, generation: int, fit: float, test: float):
+    write_atomic(path, lambda f: np.savez(f, genome=np.asarray(genome, dtype=np.uint8),
+                                          exp=setup.exp, generation=generation,
+                                          fitness=fit, test_success=test,
+                                          setup=json.dumps(setup_dict(setup))))
+
+
+def load_genome(path) -> tuple:
+    """(genome bits, setup dict) from a genome file, refused clearly if it is not one."""
+    path = Path(path)
+    if not path.is_file():
+        raise UsageError(f"{path}: no such genome file (expected a .npz written by a run, "
+                         f"e.g. runs/4.1/seed-1/genomes/gen-0049.npz)")
+    try:
+        with np.load(path) as f:
+            genome = np.array(f["genome"], dtype=np.uint8)
+            setup = json.loads(str(f["setup"]))
+    except Exception as e:
+        raise UsageError(f"{path}: not a readable genome file ({e}); expected a .npz with "
+                         f"'genome' and 'setup', as runs write under genomes/") from None
+    return genome, setup
+
+
+def setup_from_dict(d: dict) -> Setup:
+    d = {k: v for k, v in d.items() if k not in NOT_COMPARED}
+    d["physics"] = Physics(**d["physics"])
+    return Setup(**d)
+
+
+def read_checkpoint(folder: Path, setup: Setup):
+    """(generation, population) to resume from, or None for a fresh run. A checkpoint of
+    other settings, or a damaged one, is refused before anything is touched."""
+    path = folder / "checkpoint.npz"
+    if not path.exists():
+        return None
+    try:
+        with np.load(path) as f:
+            generation = int(f["generation"])
+            population = np.array(f["population"], dtype=np.uint8)
+            saved = json.loads(str(f["setup"]))
+    except Exception as e:
+        raise UsageError(f"{path} is damaged or truncated ({e}). Nothing was changed. Move it "
+                         f"away to resume from nothing, or pass --fresh to start over.") from None
+    mine = setup_dict(setup)
+    differ = [k for k in mine if k not in NOT_COMPARED and saved.get(k) != mine[k]]
+    if differ:
+        lines = "; ".join(f"{k}: checkpoint {saved.get(k)!r}, command {mine[k]!r}" for k in differ)
+        raise UsageError(f"{folder} holds a run with other settings ({lines}). Run the same "
+                         f"command as before to resume it, choose another --out or --seed, or "
+                         f"pass --fresh to delete it and start over.")
+    if population.shape != (setup.population, setup.genome_bits):
+        raise UsageError(f"{path}: population of shape {population.shape}, expected "
+                         f"{(setup.population, setup.genome_bits)}; pass --fresh to start over")
+    if saved.get("code_version") != mine["code_version"]:
+        print(f"note: {folder} was started by code version {saved.get('code_version')}, this is "
+              f"{mine['code_version']}; the resumed numbers may differ from an uninterrupted run")
+    return generation, population
+
+
+def read_stats(path: Path) -> list:
+    if not path.exists():
+        return []
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows or tuple(rows[0]) != STATS_HEADER:
+        raise UsageError(f"{path}: not a stats file of this program (header {rows[:1]})")
+    return rows[1:]
+
+
+def run_replication(setup: Setup, folder: Path, map_fn, log=print):
+    """Evolve one replication in `folder`, resuming from its checkpoint if there is one."""
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "genomes").mkdir(exist_ok=True)
+    start = read_checkpoint(folder, setup)
+    stats_path = folder / "stats.csv"
+    done = 0 if start is None else start[0]
+    rows = [r for r in read_stats(stats_path) if int(r[0]) < done]   # drop rows past the checkpoint
+    write_atomic(stats_path, lambda f: f.write(_csv_text([STATS_HEADER] + rows)))
+    write_atomic(folder / "config.json",
+                 lambda f: f.write(json.dumps(setup_dict(setup), indent=2).encode()))
+    if done >= setup.generations:
+        log(f"{setup.exp} seed {setup.seed}: already complete ({done} generations)")
+        return
+    if start is not None:
+        log(f"{setup.exp} seed {setup.seed}: resuming at generation {done}")
+    t_start, first = time.time(), done
+    tick = [time.time()]
+
+    def on_generation(generation, population, results, children):
+        fits = np.array([r[0] for r in results], dtype=float)
+        best = int(ga.select(fits, 1)[0])
+        genome = population[best]
+        tests = list(map_fn(functools.partial(test_one, genome=genome, setup=setup),
+                            range(setup.test_trials)))
+        success = 100.0 * sum(tests) / setup.test_trials
+        seconds = time.time() - tick[0]
+        tick[0] = time.time()
+        save_genome(folder / "genomes" / f"gen-{generation:04d}.npz", genome, setup, generation,
+                    fits[best], success)
+        row = [generation, f"{fits[best]:.0f}", f"{fits.mean():.1f}", results[best][1],
+               f"{success:.1f}", f"{seconds:.1f}"]
+        with open(stats_path, "ab") as f:
+            f.write(_csv_text([row]))
+        write_atomic(folder / "checkpoint.npz",
+                     lambda f: np.savez(f, generation=generation + 1, population=children,
+                                        setup=json.dumps(setup_dict(setup))))
+        left = (time.time() - t_start) / (generation + 1 - first) * (setup.generations - generation - 1)
+        log(f"{setup.exp} seed {setup.seed} gen {generation + 1}/{setup.generations}  "
+            f"best {fits[best]:.0f}  mean {fits.mean():.0f}  grasps {results[best][1]}/{setup.trials}  "
+            f"test {success:.0f}%  {seconds:.1f}s  left ~{_duration(left)}")
+
+    ga.evolve(functools.partial(evaluate, setup=setup), setup.genome_bits, setup.generations,
+              setup.seed, ga.GA(setup.population, setup.parents, setup.mutation, setup.elitism),
+              map=map_fn, start=start, on_generation=on_generation)
+
+
+def _csv_text(rows) -> bytes:
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerows(rows)
+    return buf.getvalue().encode()
+
+
+def _duration(seconds: float) -> str:
+    m = int(seconds // 60)
+    return f"{m // 60}h{m % 60:02d}m" if m >= 60 else f"{m}m{int(seconds % 60):02d}s"
+
+
+# ----------------------------------------------------------------------------------------
+# Looking at results: replay, figures 4/7/10, snapshots (5, 8), trajectories (11)
+# ----------------------------------------------------------------------------------------
+def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=print) -> float:
+    genome, saved = load_genome(path)
+    setup = setup_from_dict(saved)
+    if exp is not None and exp != setup.exp:
+        raise UsageError(f"{path} is a genome of experiment {setup.exp}, not {exp}; "
+                         f"drop --exp or pass --exp {setup.exp}")
+    if genome.size != setup.genome_bits:
+        raise UsageError(f"{path}: genome of {genome.size} bits, experiment {setup.exp} needs "
+                         f"{setup.genome_bits}")
+    n = n_trials or setup.test_trials
+    world = World(setup.physics, gui=gui)
+    if gui:
+        world.client.configureDebugVisualizer(pybullet.COV_ENABLE_Y_AXIS_UP, 1)
+        world.client.resetDebugVisualizerCamera(2.6, 200.0, -25.0, (0.6, 0.4, 0.0))
+    net = controller_for(setup, genome)
+    grasps = 0
+    for k, trial in enumerate(test_trials(setup.exp, n)):
+        net.reset()
+        out = run_trial(world, net, trial, setup.steps, setup.remove_at, setup.experiment.sensors)
+        grasps += out.grasped
+        log(f"trial {k:3d}  {trial.shape:6s} size {', '.join(f'{s:.3f}' for s in trial.size)}  "
+            f"density {trial.density:5.0f}  yaw {trial.yaw_deg:5.1f}  at ({trial.x:.2f}, {trial.z:.2f})"
+            f"  -> {'GRASPED' if out.grasped else 'missed '}  height {out.height:.3f}  NC {out.touches}")
+    rate = 100.0 * grasps / n
+    log(f"success {grasps}/{n} = {rate:.1f}%")
+    return rate
+
+
+def plot(out_dir: Path, exp: str) -> Path:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    folders = sorted((out_dir / exp).glob("seed-*"))
+    curves = []
+    for folder in folders:
+        rows = read_stats(folder / "stats.csv")
+        if rows:
+            curves.append((folder.name, [int(r[0]) for r in rows], [float(r[4]) for r in rows]))
+    if not curves:
+        raise UsageError(f"no stats.csv under {out_dir / exp}/seed-*/: run "
+                         f"`python grasp.py --exp {exp} --out {out_dir}` first")
+    e = EXPERIMENTS[exp]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    best = max(curves, key=lambda c: max(c[2]))
+    ax.plot(best[1], best[2], lw=0.8, color="k", label=f"best replication ({best[0]})")
+    length = min(len(c[2]) for c in curves)
+    mean = np.mean([c[2][:length] for c in curves], axis=0)
+    ax.plot(range(length), mean, lw=2.5, color="k", label=f"mean of {len(curves)} replications")
+    ax.set(xlabel="generations", ylabel="% success", ylim=(0, 100),
+           title=f"Figure {e.figure} (§{exp}): best of each generation on {curves and e.test_trials} test trials")
+    ax.legend(loc="lower right")
+    path = out_dir / exp / f"figure-{e.figure}.png"
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+CAMERA = dict(eye=(1.9, 1.3, -1.9), target=(0.75, 0.25, -0.1), up=(0.0, 1.0, 0.0))
+
+
+def render(world: World, width=320, height=240, camera=CAMERA) -> np.ndarray:
+    c = world.client
+    view = c.computeViewMatrix(camera["eye"], camera["target"], camera["up"])
+    proj = c.computeProjectionMatrixFOV(50, width / height, 0.1, 10)
+    img = c.getCameraImage(width, height, view, proj, renderer=pybullet.ER_TINY_RENDERER)[2]
+    return np.reshape(img, (height, width, 4))[:, :, :3].astype(np.uint8)
+
+
+def snapshots(path, out_png: Path, trial_index: int = 0, frames: int = 8) -> Path:
+    """Figures 5 and 8: eight frames of one trial, left to right, top to bottom."""
+    from PIL import Image
+    genome, saved = load_genome(path)
+    setup = setup_from_dict(saved)
+    trial = test_trials(setup.exp, max(setup.test_trials, trial_index + 1))[trial_index]
+    world = World(setup.physics, visuals=True)
+    net = controller_for(setup, genome)
+    when = set(np.linspace(0, setup.steps - 1, frames).astype(int).tolist())
+    images = []
+
+    class Filming:                      # the trial's controller, plus a camera after each step
+        step = 0
+
+        def __call__(self, sensors):
+            if Filming.step in when:
+                images.append(render(world))
+            Filming.step += 1
+            return net(sensors)
+
+    run_trial(world, Filming(), trial, setup.steps, setup.remove_at, setup.experiment.sensors)
+    rows = [np.concatenate(images[i:i + 4], axis=1) for i in range(0, len(images), 4)]
+    Image.fromarray(np.concatenate(rows, axis=0)).save(out_png)
+    return out_png
+
+
+def trajectory(path, out_png: Path, n_trials: int = 10) -> Path:
+    """Figure 11: the hand's x-z path, thin lines with the cube at random positions, thick
+    line without any object."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    genome, saved = load_genome(path)
+    setup = setup_from_dict(saved)
+    world = World(setup.physics)
+    net = controller_for(setup, genome)
+    fig, ax = plt.subplots(figsize=(5, 5))
+    trials = draw_trials("4.3", np.random.default_rng([TEST_SEED, 11]), n_trials)
+    for trial in trials + [None]:
+        net.reset()
+        out = run_trial(world, net, trial, setup.steps, setup.remove_at,
+                        setup.experiment.sensors, record_path=True)
+        xyz = np.array(out.path)
+        ax.plot(xyz[:, 0], xyz[:, 2], color="k", lw=2.5 if trial is None else 0.7)
+        if trial is not None:
+            ax.plot(trial.x, trial.z, "s", color="0.6", ms=4)
+    ax.set(xlabel="x (m)", ylabel="z (m)", aspect="equal",
+           title="Figure 11: hand (palm) path; thick: no object")
+    fig.tight_layout()
+    fig.savefig(out_png, dpi=120)
+    plt.close(fig)
+    return out_png
+
+
+# ----------------------------------------------------------------------------------------
+# Command line
+# ----------------------------------------------------------------------------------------
+QUICK = dict(population=20, trials=4, test_trials=10, generations=15)
+# --quick: NOT the paper's scale. A small population on few trials, to watch evolution
+# work (fitness rising, first grasps) in a few minutes on 2 cores.
+
+
+def positive(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a number of at least 1, got {value}")
+    return value
+
+
+def parser() -> argparse.ArgumentParser:
+    table = "\n".join(f"  {k}: {e.title}; {e.trials} trials x {e.steps} steps (plane removed "
+                      f"after {e.remove_at}), {e.generations} generations, {e.sensors} contact "
+                      f"sensors, {e.hidden} internal neurons, Figure {e.figure}; paper: "
+                      f"{e.paper_result}" for k, e in EXPERIMENTS.items())
+    p = argparse.ArgumentParser(
+        prog="grasp.py", formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Bianco & Nolfi (2004): evolve a neural controller that grasps objects "
+                    "with a simulated arm, using touch and joint-angle sensors only.",
+        epilog=f"experiments (paper's scale unless overridden):\n{table}\n\n"
+               f"examples:\n  python grasp.py --exp 4.1 --quick\n  python grasp.py --exp 4.2\n"
+               f"  python grasp.py --exp 4.2 --plot\n"
+               f"  python grasp.py --replay runs/4.2/seed-1/genomes/gen-0099.npz --gui")
+    p.add_argument("--exp", choices=list(EXPERIMENTS), help="the paper's experiment (section)")
+    g = p.add_argument_group("scale (defaults: the paper's, from the table below)")
+    g.add_argument("--replications", type=positive, help="replications to run (paper: 10)")
+    g.add_argument("--seed", type=int, default=1, help="seed of the first replication; "
+                   "replication k uses seed+k (default 1)")
+    g.add_argument("--generations", type=positive, help="generations per replication")
+    g.add_argument("--population", type=positive, help="individuals per generation (paper: 100); "
+                   "the best fifth reproduce, 5 copies each")
+    g.add_argument("--trials", type=positive, help="trials per individual")
+    g.add_argument("--test-trials", type=positive, help="test trials for each generation's best "
+                   "(paper: 100)")
+    g.add_argument("--quick", action="store_true", help="NOT the paper's scale: population 20, "
+                   "4 trials, 10 test trials, 15 generations, to see evolution work in minutes")
+    g = p.add_argument_group("world (assumptions A1, A3; see README)")
+    g.add_argument("--gravity", type=float, default=Physics.gravity,
+                   help=f"m/s^2 (default {Physics.gravity})")
+    g.add_argument("--motor-gain", type=float, default=Physics.motor_gain,
+                   help=f"1/s, speed = gain x angle error (default {Physics.motor_gain})")
+    g = p.add_argument_group("running")
+    g.add_argument("--workers", type=positive, default=2, help="processes (default 2)")
+    g.add_argument("--out", type=Path, default=Path("runs"), help="output folder (default runs/)")
+    g.add_argument("--fresh", action="store_true", help="delete an existing run of the same "
+                   "seed and start it over (otherwise a run resumes from its checkpoint)")
+    g = p.add_argument_group("looking at results")
+    g.add_argument("--replay", type=Path, metavar="FILE", help="run a saved genome on its "
+                   "experiment's test trials and print each outcome")
+    g.add_argument("--gui", action="store_true", help="with --replay: open PyBullet's window")
+    g.add_argument("--plot", action="store_true", help="draw Figure 4, 7 or 10 of --exp from "
+                   "the runs in --out")
+    g.add_argument("--snapshots", type=Path, metavar="FILE", help="eight frames of one trial "
+                   "of a genome (Figures 5, 8), saved as a PNG beside it")
+    g.add_argument("--trajectory", type=Path, metavar="FILE", help="Figure 11: the hand's x-z "
+                   "path of a §4.3 genome, saved as a PNG beside it")
+    g.add_argument("--trial-index", type=int, default=0, help="which test trial --snapshots films")
+    return p
+
+
+def setups_from(args) -> list:
+    e = EXPERIMENTS[args.exp]
+    scale = dict(QUICK) if args.quick else {}
+    for name in ("generations", "population", "trials", "test_trials"):
+        if getattr(args, name) is not None:
+            scale[name] = getattr(args, name)
+    population = scale.get("population", e.population)
+    if population % 5:
+        raise UsageError(f"--population {population}: use a multiple of 5 (the best fifth "
+                         f"reproduce with 5 copies each, §3.2)")
+    n = args.replications or (1 if args.quick else e.replications)
+    physics = Physics(gravity=args.gravity, motor_gain=args.motor_gain)
+    return [Setup(exp=args.exp, seed=args.seed + k,
+                  generations=scale.get("generations", e.generations), population=population,
+                  parents=population // 5, trials=scale.get("trials", e.trials),
+                  test_trials=scale.get("test_trials", e.test_trials), steps=e.steps,
+                  remove_at=e.remove_at, physics=physics) for k in range(n)]
+
+
+def prepare_folder(folder: Path, fresh: bool):
+    try:
+        if fresh and folder.exists():
+            shutil.rmtree(folder)
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / ".write-test"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as e:
+        raise UsageError(f"cannot write to {folder} ({e.strerror}); choose a writable --out") from None
+
+
+def main(argv=None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        if args.replay:
+            replay(args.replay, args.exp, args.test_trials, args.gui)
+        elif args.snapshots:
+            out = snapshots(args.snapshots, args.snapshots.with_suffix(".snapshots.png"),
+                            args.trial_index)
+            print(f"wrote {out}")
+        elif args.trajectory:
+            print(f"wrote {trajectory(args.trajectory, args.trajectory.with_suffix('.trajectory.png'))}")
+        elif args.exp is None:
+            parser().error("say which experiment: --exp 4.1, 4.2 or 4.3 (or --replay FILE)")
+        elif args.plot:
+            print(f"wrote {plot(args.out, args.exp)}")
+        else:
+            run_experiment(setups_from(args), args.out, args.workers, args.fresh)
+    except UsageError as e:
+        print(f"grasp.py: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("\ninterrupted: the checkpoint of the last finished generation is kept; run the "
+              "same command again to resume", file=sys.stderr)
+        return 130
+    return 0
+
+
+def run_experiment(setups, out: Path, workers: int, fresh: bool):
+    folders = [out / s.exp / f"seed-{s.seed}" for s in setups]
+    for setup, folder in zip(setups, folders):          # refuse bad checkpoints before any work
+        if not fresh:
+            read_checkpoint(folder, setup)
+    if setups[0].population != EXPERIMENTS[setups[0].exp].population or \
+            setups[0].trials != EXPERIMENTS[setups[0].exp].trials:
+        print(f"note: not the paper's scale (population {setups[0].population}, "
+              f"{setups[0].trials} trials)")
+    pool = None if workers == 1 else multiprocessing.get_context("spawn").Pool(workers)
+    try:
+        for setup, folder in zip(setups, folders):
+            prepare_folder(folder, fresh)
+            run_replication(setup, folder, map if pool is None else pool.map)
+    finally:
+        if pool is not None:
+            pool.terminate()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
