@@ -39,8 +39,6 @@ import network
 URDF = Path(__file__).resolve().with_name("robot.urdf")
 BASE_POSITION = (0.0, 1.15, 0.0)        # m, first element anchored here (§3.1)
 BASE_AXIS = (0.0, -0.86, -0.5)          # its long axis (§3.1)
-BASE_TWIST_DEG = 225.0                  # A2: twist about that axis, not in the text; puts the
-                                        # open hand above-left of the object (README, Figure 3)
 JOINTS = ("R_Joint1", "E_Joint1", "R_Joint2", "E_Joint2", "R_Joint3", "E_Joint3",
           "O_Joint", "o_joint", "P_Joint")  # URDF order = PyBullet joint (and link) index
 JOINT_RANGES_DEG = ((-90, 90), (0, 90), (-90, 90), (0, 90), (0, 180), (0, 90),
@@ -82,6 +80,9 @@ class Physics:
     friction: float = 0.7       # pair coefficient (§3.1); Bullet multiplies the two bodies'
                                 # coefficients, so each body gets sqrt(0.7).
     self_collision: bool = True  # robot parts collide with each other (§4.3)
+    base_twist: float = 195.0   # deg about BASE_AXIS. A2: not in the text (Figure 3 is lost);
+                                # puts the open hand above-left of the object, clear of every
+                                # object of §4.1-§4.3 (README, Figure 3)
 
 
 @dataclass(frozen=True)
@@ -112,7 +113,7 @@ class Trial:
 # ----------------------------------------------------------------------------------------
 # The world (§3.1): the arm, the plane at y = 0, one object
 # ----------------------------------------------------------------------------------------
-def base_orientation(twist_deg: float = BASE_TWIST_DEG):
+def base_orientation(twist_deg: float):
     """Quaternion taking the URDF's +Y onto BASE_AXIS, then twisting about it (A2)."""
     axis = np.asarray(BASE_AXIS) / np.linalg.norm(BASE_AXIS)
     tilt = math.atan2(axis[2], axis[1])          # rotation about X taking +Y onto the axis
@@ -149,7 +150,7 @@ class World:
         c.setPhysicsEngineParameter(fixedTimeStep=TIME_STEP, deterministicOverlappingPairs=1)
         c.setGravity(0.0, -ph.gravity, 0.0)                  # Y is up (SPEC, §3.1)
         flags = pybullet.URDF_USE_SELF_COLLISION if ph.self_collision else 0
-        self.robot = c.loadURDF(str(URDF), BASE_POSITION, base_orientation(),
+        self.robot = c.loadURDF(str(URDF), BASE_POSITION, base_orientation(ph.base_twist),
                                 useFixedBase=True, flags=flags)
         plane_shape = c.createCollisionShape(pybullet.GEOM_PLANE, planeNormal=(0, 1, 0))
         self.plane = c.createMultiBody(0.0, plane_shape)

@@ -4,13 +4,14 @@ A network is built from a flat list of parameters (decoded from a genome by ga.p
 reset to zero activations at the start of every trial, and is stepped once per physics
 step: sensors in [0, 1] -> 9 motor outputs in [0, 1].
 
-Plain Python lists, not NumPy: at 15 x 9 or 20 x 4 x 9 the per-call overhead of NumPy costs
-more than the arithmetic (benchmark.py measures both).
+Plain Python lists and `sum(map(mul, weights, inputs))`, not NumPy: at 15 x 9 or 20 x 4 x 9
+the per-call overhead of NumPy costs more than the arithmetic (benchmark.py measures both).
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from operator import mul
 
 WEIGHT_RANGE = (-10.0, 10.0)   # weights and biases (§3.2; A4: the text reads "between 10.0 and")
 TAU_RANGE = (0.0, 1.0)         # time constants of the leaky internal neurons (§4.3, Eq. 1)
@@ -95,19 +96,19 @@ class Network:
         if len(sensors) != self.arch.n_inputs:
             raise ValueError(f"expected {self.arch.n_inputs} sensor values, got {len(sensors)}")
         if self.arch.n_hidden == 0:                                  # §3.2, Figure 2
-            return [logistic(b + sum(w * s for w, s in zip(row, sensors)))
+            return [logistic(b + sum(map(mul, row, sensors)))
                     for row, b in zip(self.w_out, self.b_out)]
         prev = self.hidden                                           # §4.3, Equation 1:
         hidden = []                                                  # A_j = b_j + sum_i w_ij O_i
         for row, rec, b, tau in zip(self.w_in, self.w_rec, self.b_hid, self.tau):
-            a = b + sum(w * s for w, s in zip(row, sensors)) + sum(w * x for w, x in zip(rec, prev))
+            a = b + sum(map(mul, row, sensors)) + sum(map(mul, rec, prev))
             hidden.append(tau * prev[len(hidden)] + (1.0 - tau) * logistic(a))  # O_j leaky
         self.hidden = hidden
         outputs = []
         for j, (row, b) in enumerate(zip(self.w_out, self.b_out)):
-            a = b + sum(w * x for w, x in zip(row, hidden))
+            a = b + sum(map(mul, row, hidden))
             if self.w_direct is not None:
-                a += sum(w * s for w, s in zip(self.w_direct[j], sensors))
+                a += sum(map(mul, self.w_direct[j], sensors))
             outputs.append(logistic(a))
         return outputs
 

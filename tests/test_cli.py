@@ -1,0 +1,163 @@
+"""The command line: every experiment end to end on a tiny budget, resume, bad input."""
+import csv
+import json
+import multiprocessing
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import grasp
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = ["--population", "5", "--trials", "2", "--test-trials", "2", "--generations", "2",
+        "--workers", "1"]
+
+
+def cli(*args, ok=True):
+    proc = subprocess.run([sys.executable, str(ROOT / "grasp.py"), *map(str, args)],
+                          capture_output=True, text=True, timeout=600)
+    if ok:
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+    return proc
+
+
+def stats(folder, drop_seconds=True):
+    with open(folder / "stats.csv") as f:
+        rows = list(csv.reader(f))
+    return [r[:-1] for r in rows] if drop_seconds else rows
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    out = tmp_path_factory.mktemp("runs")
+    for exp in grasp.EXPERIMENTS:
+        proc = cli("--exp", exp, *TINY, "--out", out)
+        assert f"{exp} seed 1 gen 2/2" in proc.stdout
+    return out
+
+
+@pytest.mark.parametrize("exp", list(grasp.EXPERIMENTS))
+def test_every_experiment_runs_to_its_final_save(runs, exp):
+    folder = runs / exp / "seed-1"
+    config = json.loads((folder / "config.json").read_text())
+    assert config["exp"] == exp and config["population"] == 5 and config["code_version"]
+    rows = stats(folder)
+    assert rows[0] == list(grasp.STATS_HEADER[:-1]) and [r[0] for r in rows[1:]] == ["0", "1"]
+    assert sorted(p.name for p in (folder / "genomes").iterdir()) == ["gen-0000.npz", "gen-0001.npz"]
+    with np.load(folder / "checkpoint.npz") as ck:
+        assert int(ck["generation"]) == 2
+        assert ck["population"].shape == (5, grasp.setup_from_dict(config).genome_bits)
+
+
+def test_running_again_resumes_a_finished_run_without_redoing_it(runs):
+    before = stats(runs / "4.1" / "seed-1", drop_seconds=False)
+    proc = cli("--exp", "4.1", *TINY, "--out", runs)
+    assert "already complete" in proc.stdout
+    assert stats(runs / "4.1" / "seed-1", drop_seconds=False) == before
+
+
+def test_replay_plot_snapshots_trajectory(runs):
+    genome = runs / "4.1" / "seed-1" / "genomes" / "gen-0001.npz"
+    proc = cli("--replay", genome)
+    assert "trial   0" in proc.stdout and "success" in proc.stdout
+    proc = cli("--exp", "4.1", "--plot", "--out", runs)
+    assert (runs / "4.1" / "figure-4.png").stat().st_size > 1000
+    proc = cli("--snapshots", genome)
+    assert genome.with_suffix(".snapshots.png").stat().st_size > 1000
+    genome43 = runs / "4.3" / "seed-1" / "genomes" / "gen-0001.npz"
+    proc = cli("--trajectory", genome43)
+    assert genome43.with_suffix(".trajectory.png").stat().st_size > 1000
+
+
+def interrupt_after(calls):
+    """A `map` that runs `calls` evaluation batches and then acts like Ctrl-C."""
+    count = [0]
+
+    def mapper(fn, items):
+        count[0] += 1
+        if count[0] > calls:
+            raise KeyboardInterrupt
+        return list(map(fn, items))
+    return mapper
+
+
+def tiny_setup(exp="4.1", generations=4):
+    return grasp.Setup(exp=exp, seed=7, generations=generations, population=5, parents=1,
+                       trials=2, test_trials=2, steps=grasp.EXPERIMENTS[exp].steps,
+                       remove_at=grasp.EXPERIMENTS[exp].remove_at)
+
+
+def test_stopped_and_resumed_equals_uninterrupted_with_1_and_2_workers(tmp_path):
+    setup = tiny_setup()
+    grasp.run_replication(setup, tmp_path / "whole", map, log=lambda *a: None)
+    with pytest.raises(KeyboardInterrupt):          # dies inside generation 2 (2 maps per gen)
+        grasp.run_replication(setup, tmp_path / "cut", interrupt_after(5), log=lambda *a: None)
+    assert [r[0] for r in stats(tmp_path / "cut")[1:]] == ["0", "1"]
+    with multiprocessing.get_context("spawn").Pool(2) as pool:
+        grasp.run_replication(setup, tmp_path / "cut", pool.map, log=lambda *a: None)
+    assert stats(tmp_path / "cut") == stats(tmp_path / "whole")
+    for g in range(4):
+        a = np.load(tmp_path / "whole" / "genomes" / f"gen-{g:04d}.npz")["genome"]
+        b = np.load(tmp_path / "cut" / "genomes" / f"gen-{g:04d}.npz")["genome"]
+        assert np.array_equal(a, b)
+
+
+def test_a_checkpoint_of_other_settings_is_refused_and_kept(runs):
+    ck = runs / "4.2" / "seed-1" / "checkpoint.npz"
+    before = ck.read_bytes()
+    proc = cli("--exp", "4.2", *TINY[:-4], "--generations", "3", "--workers", "1", "--out", runs,
+               ok=False)
+    assert proc.returncode == 2
+    assert "generations: checkpoint 2, command 3" in proc.stderr and "--fresh" in proc.stderr
+    assert ck.read_bytes() == before
+
+
+def test_a_damaged_checkpoint_is_refused_before_anything_is_touched(tmp_path):
+    folder = tmp_path / "4.1" / "seed-1"
+    folder.mkdir(parents=True)
+    (folder / "checkpoint.npz").write_bytes(b"PK\x03\x04 not really a zip")
+    (folder / "stats.csv").write_text("keep me\n")
+    proc = cli("--exp", "4.1", *TINY, "--out", tmp_path, ok=False)
+    assert proc.returncode == 2 and "damaged or truncated" in proc.stderr
+    assert (folder / "stats.csv").read_text() == "keep me\n"
+    assert (folder / "checkpoint.npz").read_bytes() == b"PK\x03\x04 not really a zip"
+
+
+def test_bad_genome_files_are_refused(runs, tmp_path):
+    genome = runs / "4.1" / "seed-1" / "genomes" / "gen-0000.npz"
+    proc = cli("--replay", genome, "--exp", "4.3", ok=False)
+    assert proc.returncode == 2 and "genome of experiment 4.1, not 4.3" in proc.stderr
+    with np.load(genome) as f:
+        parts = dict(f)
+    parts["genome"] = parts["genome"][:-8]
+    short = tmp_path / "short.npz"
+    np.savez(short, **parts)
+    proc = cli("--replay", short, ok=False)
+    assert "1144 bits, experiment 4.1 needs 1152" in proc.stderr
+    junk = tmp_path / "junk.npz"
+    junk.write_text("hello")
+    assert "not a readable genome file" in cli("--replay", junk, ok=False).stderr
+    assert "no such genome file" in cli("--replay", tmp_path / "none.npz", ok=False).stderr
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--exp", "4.4"], "invalid choice: '4.4'"),
+    (["--exp", "4.1", "--generations", "0"], "expected a number of at least 1, got 0"),
+    (["--exp", "4.1", "--population", "-5"], "expected a number of at least 1, got -5"),
+    (["--exp", "4.1", "--trials", "two"], "expected a whole number, got 'two'"),
+    (["--exp", "4.1", "--population", "12"], "use a multiple of 5"),
+    ([], "say which experiment"),
+])
+def test_bad_arguments_get_clear_messages(args, message):
+    proc = cli(*args, ok=False)
+    assert proc.returncode == 2 and message in proc.stderr
+
+
+def test_an_unwritable_output_folder_is_refused(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    proc = cli("--exp", "4.1", *TINY, "--out", blocker, ok=False)
+    assert proc.returncode == 2 and "cannot write to" in proc.stderr

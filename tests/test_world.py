@@ -1,0 +1,153 @@
+"""The world of §3.1-§3.2: joint limits, sensors, motors, the trial, determinism."""
+import math
+
+import numpy as np
+import pybullet
+import pytest
+from hypothesis import HealthCheck, given, settings, strategies as st
+
+import grasp
+
+WORLD = grasp.World()
+CUBE = grasp.Trial("cube", (0.2,), 300.0, 0.0)
+LIMIT_TOLERANCE = math.radians(2.0)     # the solver may overshoot a limit a little
+
+
+def random_controller(seed):
+    """Piecewise-constant random outputs (a new target every 50 steps)."""
+    rng = np.random.default_rng(seed)
+    targets = rng.random((40, 9))
+    step = [0]
+
+    def controller(sensors):
+        step[0] += 1
+        return list(targets[(step[0] // 50) % 40])
+    return controller
+
+
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 2**32 - 1))
+def test_random_controllers_never_leave_the_joint_ranges(seed):
+    controller = random_controller(seed)
+    WORLD.build(CUBE)
+    worst = 0.0
+    for step in range(400):
+        angles = WORLD.joint_angles()
+        sensors = WORLD.proprioception(angles)
+        assert all(0.0 <= s <= 1.0 for s in sensors)
+        for a, lo, hi in zip(angles, WORLD.lower, WORLD.upper):
+            worst = max(worst, lo - a, a - hi)
+        WORLD.act(controller(sensors), angles)
+        WORLD.client.stepSimulation()
+    assert worst <= LIMIT_TOLERANCE, f"a joint left its range by {math.degrees(worst):.2f} deg"
+
+
+def test_proprioception_matches_the_joint_angles():
+    WORLD.build(None)
+    values = WORLD.proprioception(WORLD.joint_angles())
+    for v, deg, (lo, hi) in zip(values, grasp.INITIAL_POSTURE_DEG, grasp.JOINT_RANGES_DEG):
+        assert v == pytest.approx((deg - lo) / (hi - lo), abs=1e-6)
+
+
+def test_the_initial_posture_touches_nothing_and_holds_still():
+    WORLD.build(CUBE)
+    for _ in range(50):
+        angles = WORLD.joint_angles()
+        WORLD.act(grasp.Keyframes([(0, list(grasp.INITIAL_POSTURE_DEG))])(None), angles)
+        WORLD.client.stepSimulation()
+        touching, on_object, _ = WORLD.touches()
+        assert touching == set() and on_object == set()
+    drift = np.degrees(np.abs(np.array(WORLD.joint_angles()) - np.radians(grasp.INITIAL_POSTURE_DEG)))
+    assert drift.max() < 1.0
+
+
+def link_point(link, local):
+    state = WORLD.client.getLinkState(WORLD.robot, link)
+    return WORLD.client.multiplyTransforms(state[4], state[5], local, (0, 0, 0, 1))[0]
+
+
+def poke(link, local):
+    """Put a small fixed ball at a point of `link` (in its frame); step once; read sensors."""
+    WORLD.build(None)
+    shape = WORLD.client.createCollisionShape(pybullet.GEOM_SPHERE, radius=0.01)
+    WORLD.object = WORLD.client.createMultiBody(0.0, shape, -1, link_point(link, local))
+    WORLD.act([0.5] * 9, WORLD.joint_angles())
+    WORLD.client.stepSimulation()
+    touching, on_object, points = WORLD.touches()
+    contact6 = [1.0 if l in touching else 0.0 for l in grasp.CONTACT_LINKS_6]
+    return touching, on_object, contact6, WORLD.contact_sensors_11(touching, points)
+
+
+CENTRES = {grasp.CYLINDER1: (0, 0.25, 0.12), grasp.CYLINDER2: (0, 0.25, 0.12),
+           grasp.PALM: (0, 0.05, 0.12), grasp.FINGER1: (0, 0.1, 0.09),
+           grasp.PHALANX: (0, 0.1, 0.115), grasp.FINGER2: (0, 0.1, 0.09)}
+
+
+@pytest.mark.parametrize("index,link", list(enumerate(grasp.CONTACT_LINKS_6)))
+def test_each_contact_sensor_fires_for_its_own_body_only(index, link):
+    touching, on_object, contact6, _ = poke(link, CENTRES[link])
+    assert contact6 == [1.0 if k == index else 0.0 for k in range(6)]
+    assert on_object == ({link} if link in grasp.FINGER_LINKS else set())
+
+
+# §4.3's 11 sensors: 3 cylinders, (interior, exterior) x (finger1, phalanx, finger2), 2 tips.
+@pytest.mark.parametrize("link,local,index", [
+    (grasp.FINGER1, (-0.03, 0.1, 0.0), 3), (grasp.FINGER1, (0.03, 0.1, 0.0), 4),
+    (grasp.PHALANX, (-0.03, 0.1, 0.0), 5), (grasp.PHALANX, (0.03, 0.1, 0.0), 6),
+    (grasp.FINGER2, (0.03, 0.1, 0.0), 7), (grasp.FINGER2, (-0.03, 0.1, 0.0), 8),
+    (grasp.PHALANX, (0.0, 0.205, 0.0), 9), (grasp.FINGER2, (0.0, 0.205, 0.0), 10),
+    (grasp.PALM, (0.0, 0.05, 0.13), 2)])
+def test_eleven_sensors_tell_interior_exterior_and_tips(link, local, index):
+    *_, contact11 = poke(link, local)
+    assert contact11 == [1.0 if k == index else 0.0 for k in range(11)]
+
+
+def test_fingers_touch_each_other_and_the_sensors_see_it():
+    WORLD.build(None)
+    for step in range(300):                  # close both fingers hard, curl the phalanx
+        angles = WORLD.joint_angles()
+        WORLD.act(WORLD.proprioception(angles)[:6] + [1.0, 1.0, 1.0], angles)
+        WORLD.client.stepSimulation()
+        touching, _, _ = WORLD.touches()
+        if {grasp.PHALANX, grasp.FINGER2} <= touching or {grasp.FINGER1, grasp.FINGER2} <= touching:
+            return
+    pytest.fail(f"closed fingers never touched each other (touching: {touching})")
+
+
+def test_without_a_grasp_the_object_falls_when_the_plane_goes():
+    WORLD.build(CUBE)
+    out = grasp.run_trial(WORLD, grasp.Keyframes([(0, list(grasp.INITIAL_POSTURE_DEG))]),
+                          CUBE, steps=400, remove_at=100)
+    assert out.grasped == 0 and out.touches == 0 and out.height < -0.3   # 1.5 s of free fall
+
+
+def test_a_trial_does_not_depend_on_what_ran_before():
+    a = grasp.Trial("sphere", (0.12,), 250.0, 10.0)
+    b = grasp.Trial("cube", (0.17,), 450.0, 60.0, x=0.9, z=0.2)
+    ctl = random_controller(5)
+    first = grasp.run_trial(WORLD, random_controller(5), a, 300, 250, record_path=True)
+    grasp.run_trial(WORLD, random_controller(6), b, 300, 250)
+    grasp.run_trial(grasp.World(), ctl, b, 100, 50)
+    again = grasp.run_trial(WORLD, random_controller(5), a, 300, 250, record_path=True)
+    assert (first.grasped, first.touches, first.height) == (again.grasped, again.touches, again.height)
+    assert first.path == again.path                              # bit-identical, every step
+    fresh = grasp.run_trial(grasp.World(), random_controller(5), a, 300, 250, record_path=True)
+    assert fresh.path == first.path
+
+
+@given(st.integers(0, 1000), st.integers(0, 9999))
+def test_fitness_is_grasps_times_10000_plus_touches(gp, nc):
+    f = grasp.fitness(gp, nc)
+    assert f == gp * 10000 + nc                                  # §3.2
+    assert grasp.fitness(gp + 1, 0) > grasp.fitness(gp, 9999)    # one grasp outweighs touches
+
+
+def test_objects_rest_on_the_plane_with_the_papers_sizes():
+    for trial, y in [(CUBE, 0.1), (grasp.Trial("sphere", (0.125,), 300, 0), 0.125),
+                     (grasp.Trial("bar", (0.15, 0.15, 0.5), 150, 30), 0.075)]:
+        WORLD.build(trial)
+        pos, _ = WORLD.client.getBasePositionAndOrientation(WORLD.object)
+        assert pos[1] == pytest.approx(y)
+        assert WORLD.client.getDynamicsInfo(WORLD.object, -1)[0] == pytest.approx(trial.mass())
+    with pytest.raises(ValueError, match="unknown object shape 'cone'"):
+        WORLD.build(grasp.Trial("cone", (0.1,), 100, 0))
