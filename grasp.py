@@ -80,9 +80,10 @@ class Physics:
     friction: float = 0.7       # pair coefficient (§3.1); Bullet multiplies the two bodies'
                                 # coefficients, so each body gets sqrt(0.7).
     self_collision: bool = True  # robot parts collide with each other (§4.3)
-    base_twist: float = 195.0   # deg about BASE_AXIS. A2: not in the text (Figure 3 is lost);
-                                # puts the open hand above-left of the object, clear of every
-                                # object of §4.1-§4.3 (README, Figure 3)
+    base_twist: float = 195.0   # deg about BASE_AXIS. A2: not in the text (Figure 3 is lost).
+                                # Puts the open hand above and to the left of the object,
+                                # clear of every object of §4.1-§4.3 at the start (>= 3.6 cm),
+                                # and the scripted grasps still succeed (README).
 
 
 @dataclass(frozen=True)
@@ -153,7 +154,9 @@ class World:
         self.robot = c.loadURDF(str(URDF), BASE_POSITION, base_orientation(ph.base_twist),
                                 useFixedBase=True, flags=flags)
         plane_shape = c.createCollisionShape(pybullet.GEOM_PLANE, planeNormal=(0, 1, 0))
-        self.plane = c.createMultiBody(0.0, plane_shape)
+        plane_look = c.createVisualShape(pybullet.GEOM_BOX, halfExtents=(2.0, 0.001, 2.0),
+                                         rgbaColor=(0.85, 0.85, 0.8, 1)) if self.visuals else -1
+        self.plane = c.createMultiBody(0.0, plane_shape, plane_look)
         mu = math.sqrt(ph.friction)
         for link in range(-1, len(JOINTS)):
             c.changeDynamics(self.robot, link, lateralFriction=mu)
@@ -242,11 +245,17 @@ class World:
     def act(self, outputs, angles):
         """Each output in [0, 1] is a desired angle over the joint's range; speed is
         proportional to the error (A3 gain), clipped at 500 deg/s, at most 10 Nm."""
+        self.drive(self.motor_speeds(outputs, angles))
+
+    def motor_speeds(self, outputs, angles) -> list:
         gain = self.physics.motor_gain
         speeds = []
         for out, a, lo, s in zip(outputs, angles, self.lower, self.span):
             v = gain * (lo + out * s - a)
             speeds.append(MAX_SPEED if v > MAX_SPEED else -MAX_SPEED if v < -MAX_SPEED else v)
+        return speeds
+
+    def drive(self, speeds):
         self.client.setJointMotorControlArray(self.robot, self.joint_ids, pybullet.VELOCITY_CONTROL,
                                               targetVelocities=speeds, forces=self.forces)
 
@@ -305,6 +314,29 @@ def fitness(grasps: int, touches: int) -> int:
 # A hand-written controller: a timed sequence of desired angles (the proof that a grasp
 # is physically possible, tests/test_scripted.py; and a template for driving the arm)
 # ----------------------------------------------------------------------------------------
+SCRIPTED_GRASP = (
+    (  0, (0, 0, -30, 70, 20, 30, -18, 0, -18)),
+    (150, (-20, 30.8, -3.3, 45.6, 45, 72.2, -18, 0, -18)),
+    (300, (6.3, 21.8, -11.5, 46.2, 65.1, 77.7, -18, 0, -18)),
+    (380, (6.3, 21.8, -11.5, 46.2, 65.1, 77.7, 30, 90, 45)),
+    (650, (-29.1, 35.5, -26.8, 39.3, 89.9, 72.3, 30, 90, 45)),
+)
+# (step, desired angles in deg, in JOINTS order): start -> above-left of the object, fingers
+# open -> down beside it -> close the fingers -> lift. Found offline by inverse kinematics on
+# palm poses, then refined by trial and error in the simulator (README, "A grasp is possible").
+# It lifts §4.1's 20 cm cube and 12.5 cm sphere, as tests/test_scripted.py checks.
+
+
+SCRIPTED_BAR_GRASP = (
+    (  0, (0, 0, -30, 70, 20, 30, -18, 0, -18)),
+    (150, (10.4, 22.4, 4.2, 49, 77.5, 28.6, -18, 0, -18)),
+    (300, (16.4, 0, -10.1, 58.4, 71.1, 64.7, -18, 0, -18)),
+    (380, (16.4, 0, -10.1, 58.4, 71.1, 64.7, 30, 90, 45)),
+    (650, (-74.8, 48, -16.5, 11.9, 76.9, 66.1, 30, 90, 45)),
+)
+# The same plan for a §4.2 bar lying along Z (yaw 0): the fingers close across its near end.
+
+
 class Keyframes:
     """Controller that ignores its sensors and moves through (step, angles in degrees)
     keyframes, linearly in between; outputs are the angles normalised to [0, 1]."""
@@ -389,13 +421,16 @@ def draw_trials(section: str, rng: np.random.Generator, n: int) -> list:
 TEST_SEED = 2004    # A6: the 100 test trials are the same for every generation and replication
 
 
-def training_trials(setup, generation: int) -> list:
+@functools.lru_cache(maxsize=4)
+def training_trials(setup, generation: int) -> tuple:
     """A6: every individual of a generation meets the same trials, new ones each generation."""
-    return draw_trials(setup.exp, np.random.default_rng([setup.seed, generation, 2]), setup.trials)
+    return tuple(draw_trials(setup.exp, np.random.default_rng([setup.seed, generation, 2]),
+                             setup.trials))
 
 
-def test_trials(exp: str, n: int) -> list:
-    return draw_trials(exp, np.random.default_rng([TEST_SEED]), n)
+@functools.lru_cache(maxsize=8)
+def test_trials(exp: str, n: int) -> tuple:
+    return tuple(draw_trials(exp, np.random.default_rng([TEST_SEED]), n))
 
 
 @dataclass(frozen=True)
