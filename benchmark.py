@@ -50,7 +50,7 @@ def physics_only(world, commands, trial, setup):
         if step == setup.remove_at:
             world.remove_plane()
         world.drive(speeds)
-        world.client.stepSimulation()
+        world.step()
     return len(commands) / (time.perf_counter() - t)
 
 

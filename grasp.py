@@ -144,6 +144,12 @@ class World:
         self.span = [u - l for l, u in zip(self.lower, self.upper)]
         self.joint_ids = list(range(len(JOINTS)))
         self.forces = [MAX_TORQUE] * len(JOINTS)
+        # The calls made every step, bound once (BulletClient looks each one up per call).
+        cid = self.client._client
+        self.step = functools.partial(pybullet.stepSimulation, physicsClientId=cid)
+        self._joint_states = functools.partial(pybullet.getJointStates, physicsClientId=cid)
+        self._contacts = functools.partial(pybullet.getContactPoints, physicsClientId=cid)
+        self._motors = functools.partial(pybullet.setJointMotorControlArray, physicsClientId=cid)
 
     def build(self, trial: Trial | None):
         c, ph = self.client, self.physics
@@ -191,7 +197,7 @@ class World:
 
     # -------------------------------------------------------------- sensors (§3.1, §4.3)
     def joint_angles(self) -> list:
-        return [s[0] for s in self.client.getJointStates(self.robot, self.joint_ids)]
+        return [s[0] for s in self._joint_states(self.robot, self.joint_ids)]
 
     def proprioception(self, angles) -> list:
         """9 joint angles, each normalised to [0, 1] over its range (§3.2)."""
@@ -206,7 +212,7 @@ class World:
         """
         touching, on_object, points = set(), set(), []
         robot, obj = self.robot, self.object
-        for row in self.client.getContactPoints(bodyA=robot):
+        for row in self._contacts(bodyA=robot):
             if row[C_DISTANCE] > CONTACT_TOLERANCE:
                 continue
             for body, link, pos, other in ((row[C_BODY_A], row[C_LINK_A], row[C_POS_A], row[C_BODY_B]),
@@ -256,8 +262,8 @@ class World:
         return speeds
 
     def drive(self, speeds):
-        self.client.setJointMotorControlArray(self.robot, self.joint_ids, pybullet.VELOCITY_CONTROL,
-                                              targetVelocities=speeds, forces=self.forces)
+        self._motors(self.robot, self.joint_ids, pybullet.VELOCITY_CONTROL,
+                     targetVelocities=speeds, forces=self.forces)
 
     def object_height(self) -> float:
         if self.object is None:
@@ -295,7 +301,7 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
             contact = world.contact_sensors_11(touching, points)
         outputs = controller(world.proprioception(angles) + contact)  # (2) think
         world.act(outputs, angles)                                   # (3) act
-        world.client.stepSimulation()                                # (4) step
+        world.step()                                                 # (4) step
         if record_path:
             path.append(world.client.getLinkState(world.robot, PALM)[4])
         nc += len(on_object)
