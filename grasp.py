@@ -160,7 +160,7 @@ class World:
         self.robot = c.loadURDF(str(URDF), BASE_POSITION, base_orientation(ph.base_twist),
                                 useFixedBase=True, flags=flags)
         plane_shape = c.createCollisionShape(pybullet.GEOM_PLANE, planeNormal=(0, 1, 0))
-        plane_look = c.createVisualShape(pybullet.GEOM_BOX, halfExtents=(2.0, 0.001, 2.0),
+        plane_look = c.createVisualShape(pybullet.GEOM_BOX, halfExtents=(4.0, 0.001, 4.0),
                                          rgbaColor=(0.85, 0.85, 0.8, 1)) if self.visuals else -1
         self.plane = c.createMultiBody(0.0, plane_shape, plane_look)
         mu = math.sqrt(ph.friction)
@@ -735,6 +735,19 @@ def render(world: World, width=320, height=240, camera=CAMERA) -> np.ndarray:
     return np.reshape(img, (height, width, 4))[:, :, :3].astype(np.uint8)
 
 
+def picture(out_png: Path, trial: Trial = Trial("cube", (0.2,), 300.0, 0.0)) -> Path:
+    """The counterpart of Figure 3: the arm in its initial posture beside the object, seen
+    from the front (looking along +Z) and from above."""
+    from PIL import Image
+    world = World(visuals=True)
+    world.build(trial)
+    front = dict(eye=(0.6, 0.9, -3.2), target=(0.6, 0.45, 0.0), up=(0.0, 1.0, 0.0))
+    above = dict(eye=(0.6, 3.4, -0.01), target=(0.6, 0.0, 0.0), up=(0.0, 0.0, 1.0))
+    images = [render(world, 480, 360, camera) for camera in (front, above)]
+    Image.fromarray(np.concatenate(images, axis=1)).save(out_png)
+    return out_png
+
+
 def snapshots(path, out_png: Path, trial_index: int = 0, frames: int = 8) -> Path:
     """Figures 5 and 8: eight frames of one trial, left to right, top to bottom."""
     from PIL import Image
@@ -854,6 +867,8 @@ def parser() -> argparse.ArgumentParser:
     g.add_argument("--trajectory", type=Path, metavar="FILE", help="Figure 11: the hand's x-z "
                    "path of a §4.3 genome, saved as a PNG beside it")
     g.add_argument("--trial-index", type=int, default=0, help="which test trial --snapshots films")
+    g.add_argument("--picture", type=Path, metavar="PNG", help="draw the arm in its initial "
+                   "posture beside a cube (the counterpart of Figure 3)")
     return p
 
 
@@ -899,6 +914,8 @@ def main(argv=None) -> int:
             print(f"wrote {out}")
         elif args.trajectory:
             print(f"wrote {trajectory(args.trajectory, args.trajectory.with_suffix('.trajectory.png'))}")
+        elif args.picture:
+            print(f"wrote {picture(args.picture)}")
         elif args.exp is None:
             parser().error("say which experiment: --exp 4.1, 4.2 or 4.3 (or --replay FILE)")
         elif args.plot:
