@@ -14,10 +14,12 @@ Figures are medians of --repeats runs, with the min-max spread.
 from __future__ import annotations
 
 import argparse
+import math
 import multiprocessing
 import statistics
 import time
 from functools import partial
+from operator import mul
 
 import numpy as np
 
@@ -43,9 +45,10 @@ def full_loop(world, controller, trial, setup, record=None):
 
 
 def physics_only(world, commands, trial, setup):
-    """The recorded commands replayed: the cost of PyBullet alone on the same trajectory."""
-    world.build(trial)
+    """The recorded commands replayed: the cost of PyBullet alone on the same trajectory
+    (the world's rebuild included, as in run_trial)."""
     t = time.perf_counter()
+    world.build(trial)
     for step, speeds in enumerate(commands):
         if step == setup.remove_at:
             world.remove_plane()
@@ -80,58 +83,57 @@ def throughput(setup, workers, genomes):
         with multiprocessing.get_context("spawn").Pool(workers) as pool:
             pool.map(evaluate, genomes[:workers])          # start-up outside the timing
             t = time.perf_counter()
-            pool.map(evaluate, genomes)
+            pool.map(evaluate, genomes, chunksize=1)
     return len(genomes) * setup.trials * setup.steps / (time.perf_counter() - t)
 
 
 def network_figures(repeats=5, steps=20000):
-    """Lists (network.py) against NumPy for one step of each experiment's network."""
+    """network.py (NumPy) against the same computation on plain Python lists."""
     rng = np.random.default_rng(0)
     for arch, n in ((network.PERCEPTRON, 15), (network.RECURRENT, 20)):
         params = ga.decode(rng.integers(0, 2, arch.n_params * ga.BITS), arch.ranges())
-        net = network.Network(arch, params)
         sensors = list(rng.random(n))
-        lists = []
-        for _ in range(repeats):
-            t = time.perf_counter()
-            for _ in range(steps):
-                net.step(sensors)
-            lists.append((time.perf_counter() - t) / steps * 1e6)
-        numpy_net = numpy_network(arch, params)
-        arrays = []
-        for _ in range(repeats):
-            t = time.perf_counter()
-            for _ in range(steps):
-                numpy_net(sensors)
-            arrays.append((time.perf_counter() - t) / steps * 1e6)
-        print(f"  {arch.n_inputs}->{arch.n_hidden}->9 network step: lists "
-              f"{statistics.median(lists):.1f} us, NumPy {statistics.median(arrays):.1f} us")
+        timings = {}
+        for name, net in (("NumPy", network.Network(arch, params)),
+                          ("lists", list_network(arch, params))):
+            runs = []
+            for _ in range(repeats):
+                t = time.perf_counter()
+                for _ in range(steps):
+                    net(sensors)
+                runs.append((time.perf_counter() - t) / steps * 1e6)
+            timings[name] = statistics.median(runs)
+        print(f"  {arch.n_inputs}->{arch.n_hidden}->9 network step: NumPy {timings['NumPy']:.1f} us, "
+              f"plain lists {timings['lists']:.1f} us")
 
 
-def numpy_network(arch, params):
-    """The same computation with NumPy arrays, for comparison only."""
-    p = np.asarray(params)
+def list_network(arch, params):
+    """The same computation on plain Python lists, for comparison only."""
+    p = [float(x) for x in params]
     i, h, o = arch.n_inputs, arch.n_hidden, arch.n_outputs
+    rows = lambda flat, width: [flat[k:k + width] for k in range(0, len(flat), width)]
+    logistic = lambda a: 1.0 / (1.0 + math.exp(-a))
     if h == 0:
-        w, b = p[:i * o].reshape(o, i), p[i * o:]
-        return lambda s: (1 / (1 + np.exp(-(w @ np.asarray(s) + b)))).tolist()
-    w_in, w_rec = p[:i * h].reshape(h, i), p[i * h:i * h + h * h].reshape(h, h)
+        w, b = rows(p[:i * o], i), p[i * o:]
+        return lambda s: [logistic(bj + sum(map(mul, row, s))) for row, bj in zip(w, b)]
+    w_in, w_rec = rows(p[:i * h], i), rows(p[i * h:i * h + h * h], h)
     k = i * h + h * h
     b_h, tau = p[k:k + h], p[k + h:k + 2 * h]
-    w_out, b_out = p[k + 2 * h:k + 2 * h + h * o].reshape(o, h), p[k + 2 * h + h * o:]
-    state = [np.zeros(h)]
+    w_out, b_out = rows(p[k + 2 * h:k + 2 * h + h * o], h), p[k + 2 * h + h * o:]
+    state = [[0.0] * h]
 
     def step(s):
-        a = b_h + w_in @ np.asarray(s) + w_rec @ state[0]
-        state[0] = tau * state[0] + (1 - tau) / (1 + np.exp(-a))
-        return (1 / (1 + np.exp(-(w_out @ state[0] + b_out)))).tolist()
+        prev = state[0]
+        state[0] = [t * x + (1 - t) * logistic(b + sum(map(mul, wi, s)) + sum(map(mul, wr, prev)))
+                    for wi, wr, b, t, x in zip(w_in, w_rec, b_h, tau, prev)]
+        return [logistic(b + sum(map(mul, row, state[0]))) for row, b in zip(w_out, b_out)]
     return step
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--repeats", type=int, default=5, help="repetitions per figure (default 5)")
-    p.add_argument("--genomes", type=int, default=8, help="genomes per throughput run (default 8)")
+    p.add_argument("--genomes", type=int, default=16, help="genomes per throughput run (default 16)")
     args = p.parse_args()
     print(f"PyBullet DIRECT, {grasp.TIME_STEP * 1000:.0f} ms steps; medians of {args.repeats} "
           f"(min-max)")

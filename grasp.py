@@ -204,24 +204,28 @@ class World:
         return [min(1.0, max(0.0, (a - lo) / s))
                 for a, lo, s in zip(angles, self.lower, self.span)]
 
-    def touches(self):
+    def touches(self, with_points: bool = False):
         """(links of the robot touching anything, finger links touching the object, points).
 
-        One getContactPoints call per step; points are (link, world position) for the
-        robot's side of each contact, for the §4.3 sensor regions.
+        One getContactPoints call per step. PyBullet reports the body asked for as body A;
+        a contact between two parts of the robot names both. `points` (link, world
+        position), for the §4.3 sensor regions, is only collected when asked for.
         """
         touching, on_object, points = set(), set(), []
         robot, obj = self.robot, self.object
         for row in self._contacts(bodyA=robot):
             if row[C_DISTANCE] > CONTACT_TOLERANCE:
                 continue
-            for body, link, pos, other in ((row[C_BODY_A], row[C_LINK_A], row[C_POS_A], row[C_BODY_B]),
-                                           (row[C_BODY_B], row[C_LINK_B], row[C_POS_B], row[C_BODY_A])):
-                if body == robot:
-                    touching.add(link)
-                    points.append((link, pos))
-                    if other == obj and link in FINGER_LINKS:
-                        on_object.add(link)
+            link, other = row[C_LINK_A], row[C_BODY_B]
+            touching.add(link)
+            if other == robot:                                   # self-contact
+                touching.add(row[C_LINK_B])
+                if with_points:
+                    points.append((row[C_LINK_B], row[C_POS_B]))
+            elif other == obj and link in FINGER_LINKS:
+                on_object.add(link)
+            if with_points:
+                points.append((link, row[C_POS_A]))
         return touching, on_object, points
 
     def contact_sensors_11(self, touching, points) -> list:
@@ -287,18 +291,16 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
     """Run one trial of `controller` (sensor list -> 9 outputs in [0, 1]) on `trial`
     (None: no object at all). `sensors` is 6 (§3.1) or 11 (§4.3) contact sensors."""
     world.build(trial)
-    nc = 0
-    on_object = set()
-    path = []
+    nc, path, eleven = 0, [], sensors == 11
     for step in range(steps):
         if step == remove_at:
             world.remove_plane()                                     # §3.2
         angles = world.joint_angles()                                # (1) sense
-        touching, on_object, points = world.touches()
-        if sensors == 6:
-            contact = [1.0 if l in touching else 0.0 for l in CONTACT_LINKS_6]
-        else:
+        touching, on_object, points = world.touches(with_points=eleven)
+        if eleven:
             contact = world.contact_sensors_11(touching, points)
+        else:
+            contact = [1.0 if link in touching else 0.0 for link in CONTACT_LINKS_6]
         outputs = controller(world.proprioception(angles) + contact)  # (2) think
         world.act(outputs, angles)                                   # (3) act
         world.step()                                                 # (4) step
@@ -605,7 +607,11 @@ def read_stats(path: Path) -> list:
     return rows[1:]
 
 
-def run_replication(setup: Setup, folder: Path, map_fn, log=print):
+def say(*args):
+    print(*args, flush=True)        # progress lines reach a log file as they happen
+
+
+def run_replication(setup: Setup, folder: Path, map_fn, log=say):
     """Evolve one replication in `folder`, resuming from its checkpoint if there is one."""
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "genomes").mkdir(exist_ok=True)
@@ -666,7 +672,7 @@ def _duration(seconds: float) -> str:
 # ----------------------------------------------------------------------------------------
 # Looking at results: replay, figures 4/7/10, snapshots (5, 8), trajectories (11)
 # ----------------------------------------------------------------------------------------
-def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=print) -> float:
+def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=say) -> float:
     genome, saved = load_genome(path)
     setup = setup_from_dict(saved)
     if exp is not None and exp != setup.exp:
@@ -945,7 +951,9 @@ def run_experiment(setups, out: Path, workers: int, fresh: bool):
     try:
         for setup, folder in zip(setups, folders):
             prepare_folder(folder, fresh)
-            run_replication(setup, folder, map if pool is None else pool.map)
+            # chunksize 1: genomes differ in cost (contacts), so hand them out one by one
+            run_replication(setup, folder, map if pool is None else
+                            functools.partial(pool.map, chunksize=1))
     finally:
         if pool is not None:
             pool.terminate()

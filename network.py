@@ -4,24 +4,23 @@ A network is built from a flat list of parameters (decoded from a genome by ga.p
 reset to zero activations at the start of every trial, and is stepped once per physics
 step: sensors in [0, 1] -> 9 motor outputs in [0, 1].
 
-Plain Python lists and `sum(map(mul, weights, inputs))`, not NumPy: at 15 x 9 or 20 x 4 x 9
-the per-call overhead of NumPy costs more than the arithmetic (benchmark.py measures both).
+NumPy matrices: one step of the 15 -> 9 network takes ~4 us against ~13 us with plain
+Python lists (`python benchmark.py` measures both; numpy 2.4, Python 3.11).
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
-from operator import mul
+
+import numpy as np
 
 WEIGHT_RANGE = (-10.0, 10.0)   # weights and biases (§3.2; A4: the text reads "between 10.0 and")
 TAU_RANGE = (0.0, 1.0)         # time constants of the leaky internal neurons (§4.3, Eq. 1)
 
 
-def logistic(a: float) -> float:
-    """§3.2: neurons are updated with the logistic function."""
-    if a < -60.0:               # exp(60) is still finite; past it the output is 0 to 1e-26
-        return 0.0
-    return 1.0 / (1.0 + math.exp(-a))
+def logistic(a):
+    """§3.2: neurons are updated with the logistic function. Net inputs are bounded by the
+    weight range (|a| <= 10 x (inputs + 1) < 700), so exp never overflows."""
+    return 1.0 / (1.0 + np.exp(-a))
 
 
 @dataclass(frozen=True)
@@ -65,9 +64,9 @@ class Network:
     """A controller: `reset()` at the start of a trial, then `step(sensors)` each step."""
 
     def __init__(self, arch: Architecture, params):
-        params = [float(p) for p in params]
-        if len(params) != arch.n_params:
-            raise ValueError(f"{arch} needs {arch.n_params} parameters, got {len(params)}")
+        params = np.asarray(params, dtype=float).ravel()
+        if params.size != arch.n_params:
+            raise ValueError(f"{arch} needs {arch.n_params} parameters, got {params.size}")
         self.arch = arch
         blocks, k = {}, 0
         for name, n, _ in arch.layout():
@@ -75,41 +74,36 @@ class Network:
             k += n
         i, h, o = arch.n_inputs, arch.n_hidden, arch.n_outputs
         # Row j of each matrix holds the weights into neuron j.
-        rows = lambda flat, n_from: [flat[j * n_from:(j + 1) * n_from] for j in range(len(flat) // n_from)]
         if h == 0:
-            self.w_out = rows(blocks["w_out"], i)
+            self.w_out = blocks["w_out"].reshape(o, i)
         else:
-            self.w_in = rows(blocks["w_in"], i)
-            self.w_rec = rows(blocks["w_rec"], h)
+            self.w_in = blocks["w_in"].reshape(h, i)
+            self.w_rec = blocks["w_rec"].reshape(h, h)
+            self.w_hid = np.hstack([self.w_in, self.w_rec])   # both at once: [sensors, O(t-1)]
             self.b_hid = blocks["b_hid"]
             self.tau = blocks["tau"]
-            self.w_out = rows(blocks["w_out"], h)
+            self.w_out = blocks["w_out"].reshape(o, h)
         self.b_out = blocks["b_out"]
-        self.w_direct = rows(blocks["w_direct"], i) if arch.direct else None
-        self.hidden = [0.0] * h
+        self.w_direct = blocks["w_direct"].reshape(o, i) if arch.direct else None
+        self.hidden = np.zeros(h)
 
     def reset(self):
         """§4.3 (SPEC): all activations are 0 at the start of every trial."""
-        self.hidden = [0.0] * self.arch.n_hidden
+        self.hidden = np.zeros(self.arch.n_hidden)
 
-    def step(self, sensors):
-        if len(sensors) != self.arch.n_inputs:
-            raise ValueError(f"expected {self.arch.n_inputs} sensor values, got {len(sensors)}")
+    def step(self, sensors) -> list:
+        s = np.asarray(sensors, dtype=float)
+        if s.shape != (self.arch.n_inputs,):
+            raise ValueError(f"expected {self.arch.n_inputs} sensor values, got {s.size}")
         if self.arch.n_hidden == 0:                                  # §3.2, Figure 2
-            return [logistic(b + sum(map(mul, row, sensors)))
-                    for row, b in zip(self.w_out, self.b_out)]
-        prev = self.hidden                                           # §4.3, Equation 1:
-        hidden = []                                                  # A_j = b_j + sum_i w_ij O_i
-        for row, rec, b, tau in zip(self.w_in, self.w_rec, self.b_hid, self.tau):
-            a = b + sum(map(mul, row, sensors)) + sum(map(mul, rec, prev))
-            hidden.append(tau * prev[len(hidden)] + (1.0 - tau) * logistic(a))  # O_j leaky
-        self.hidden = hidden
-        outputs = []
-        for j, (row, b) in enumerate(zip(self.w_out, self.b_out)):
-            a = b + sum(map(mul, row, hidden))
-            if self.w_direct is not None:
-                a += sum(map(mul, self.w_direct[j], sensors))
-            outputs.append(logistic(a))
-        return outputs
+            return logistic(self.w_out @ s + self.b_out).tolist()
+        # §4.3, Equation 1: A_j = b_j + sum_i w_ij O_i over the sensors and the internal
+        # neurons' previous outputs; O_j = tau_j O_j(t-1) + (1 - tau_j) logistic(A_j).
+        a = self.b_hid + self.w_hid @ np.concatenate((s, self.hidden))
+        self.hidden = self.tau * self.hidden + (1.0 - self.tau) * logistic(a)
+        a = self.b_out + self.w_out @ self.hidden                    # then the motors
+        if self.w_direct is not None:
+            a = a + self.w_direct @ s
+        return logistic(a).tolist()
 
     __call__ = step

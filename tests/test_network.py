@@ -24,36 +24,39 @@ def test_parameter_counts_of_the_paper():
     assert sum(1 for r in RECURRENT.ranges() if r == network.TAU_RANGE) == 4
 
 
+def sigmoid(a):
+    return 1.0 / (1.0 + math.exp(-a))
+
+
 @given(st.integers(0, 2**32 - 1), st.lists(unit, min_size=15, max_size=15))
-def test_perceptron_is_a_matrix_product_and_logistic(seed, sensors):
-    p = np.array(params_for(PERCEPTRON, seed))
-    w, b = p[:135].reshape(9, 15), p[135:]
-    expected = 1 / (1 + np.exp(-(w @ np.array(sensors) + b)))
+def test_perceptron_is_the_weighted_sum_and_logistic(seed, sensors):
+    """Against plain loops: motor j = logistic(b_j + sum_i w_ji s_i), weights row by row."""
+    p = params_for(PERCEPTRON, seed)
+    expected = [sigmoid(p[135 + j] + sum(p[15 * j + i] * sensors[i] for i in range(15)))
+                for j in range(9)]
     assert Network(PERCEPTRON, p).step(sensors) == pytest.approx(expected, rel=1e-12, abs=1e-12)
 
 
-def recurrent_by_matrices(p, sensor_seq):
-    """An independent NumPy implementation of Equation 1 with SPEC's update order."""
-    w_in = p[:80].reshape(4, 20)
-    w_rec = p[80:96].reshape(4, 4)
-    b_hid, tau = p[96:100], p[100:104]
-    w_out, b_out = p[104:140].reshape(9, 4), p[140:149]
-    o = np.zeros(4)
+def recurrent_by_loops(p, sensor_seq):
+    """An independent, loop-by-loop Equation 1 with SPEC's update order."""
+    o = [0.0] * 4
     outs = []
     for s in sensor_seq:
-        a = b_hid + w_in @ np.array(s) + w_rec @ o
-        o = tau * o + (1 - tau) / (1 + np.exp(-a))
-        outs.append(1 / (1 + np.exp(-(w_out @ o + b_out))))
+        a = [p[96 + j] + sum(p[20 * j + i] * s[i] for i in range(20))
+             + sum(p[80 + 4 * j + k] * o[k] for k in range(4)) for j in range(4)]
+        o = [p[100 + j] * o[j] + (1 - p[100 + j]) * sigmoid(a[j]) for j in range(4)]
+        outs.append([sigmoid(p[140 + m] + sum(p[104 + 4 * m + j] * o[j] for j in range(4)))
+                     for m in range(9)])
     return outs
 
 
 @settings(max_examples=30)
 @given(st.integers(0, 2**32 - 1), st.lists(st.lists(unit, min_size=20, max_size=20), min_size=1, max_size=5))
-def test_recurrent_against_matrices(seed, sensor_seq):
-    p = np.array(params_for(RECURRENT, seed))
+def test_recurrent_against_loops(seed, sensor_seq):
+    p = params_for(RECURRENT, seed)
     net = Network(RECURRENT, p)
     got = [net.step(s) for s in sensor_seq]
-    for g, e in zip(got, recurrent_by_matrices(p, sensor_seq)):
+    for g, e in zip(got, recurrent_by_loops(p, sensor_seq)):
         assert g == pytest.approx(e, rel=1e-9, abs=1e-12)
 
 
@@ -63,7 +66,7 @@ def test_reset_zeroes_the_internal_state():
     first = net.step([0.5] * 20)
     net.step([1.0] * 20)
     net.reset()
-    assert net.hidden == [0.0] * 4
+    assert list(net.hidden) == [0.0] * 4
     assert net.step([0.5] * 20) == first
 
 
@@ -79,7 +82,7 @@ def hidden_only(tau, bias):
 def test_tau_zero_is_a_plain_logistic_unit(bias):
     net = hidden_only(0.0, bias)
     net.step([0.3] * 20)
-    assert net.hidden == pytest.approx([1 / (1 + math.exp(-bias))] * 4)
+    assert list(net.hidden) == pytest.approx([1 / (1 + math.exp(-bias))] * 4)
 
 
 @given(weight, st.integers(1, 20))
@@ -87,7 +90,7 @@ def test_tau_one_holds_its_state(bias, steps):
     net = hidden_only(1.0, bias)
     for _ in range(steps):
         net.step([0.7] * 20)
-    assert net.hidden == [0.0] * 4          # starts at 0 and never moves
+    assert list(net.hidden) == [0.0] * 4    # starts at 0 and never moves
 
 
 @given(st.integers(0, 2**32 - 1), st.lists(unit, min_size=20, max_size=20))

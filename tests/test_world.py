@@ -73,7 +73,7 @@ def poke(link, local):
     WORLD.object = WORLD.client.createMultiBody(0.0, shape, -1, link_point(link, local))
     WORLD.act([0.5] * 9, WORLD.joint_angles())
     WORLD.client.stepSimulation()
-    touching, on_object, points = WORLD.touches()
+    touching, on_object, points = WORLD.touches(with_points=True)
     contact6 = [1.0 if l in touching else 0.0 for l in grasp.CONTACT_LINKS_6]
     return touching, on_object, contact6, WORLD.contact_sensors_11(touching, points)
 
