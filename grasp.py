@@ -11,6 +11,7 @@ Frame: the paper's own. Y is up, the plane is y = 0, metres, kilograms, seconds,
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import dataclasses
 import functools
@@ -860,6 +861,9 @@ def parser() -> argparse.ArgumentParser:
     g = p.add_argument_group("running")
     g.add_argument("--workers", type=positive, default=2, help="processes (default 2)")
     g.add_argument("--out", type=Path, default=Path("runs"), help="output folder (default runs/)")
+    g.add_argument("--dask", metavar="ADDRESS", help="evaluate on an existing Dask cluster: the "
+                   "scheduler's address, e.g. tcp://10.0.0.5:8786 (pip install -r "
+                   "requirements-dask.txt; each worker needs this project, see README)")
     g.add_argument("--fresh", action="store_true", help="delete an existing run of the same "
                    "seed and start it over (otherwise a run resumes from its checkpoint)")
     g = p.add_argument_group("looking at results")
@@ -927,7 +931,7 @@ def main(argv=None) -> int:
         elif args.plot:
             print(f"wrote {plot(args.out, args.exp)}")
         else:
-            run_experiment(setups_from(args), args.out, args.workers, args.fresh)
+            run_experiment(setups_from(args), args.out, args.workers, args.fresh, args.dask)
     except UsageError as e:
         print(f"grasp.py: error: {e}", file=sys.stderr)
         return 2
@@ -938,24 +942,46 @@ def main(argv=None) -> int:
     return 0
 
 
-def run_experiment(setups, out: Path, workers: int, fresh: bool):
+def run_experiment(setups, out: Path, workers: int, fresh: bool, dask_address: str | None = None):
     folders = [out / s.exp / f"seed-{s.seed}" for s in setups]
     for setup, folder in zip(setups, folders):          # refuse bad checkpoints before any work
         if not fresh:
             read_checkpoint(folder, setup)
-    if setups[0].population != EXPERIMENTS[setups[0].exp].population or \
-            setups[0].trials != EXPERIMENTS[setups[0].exp].trials:
+    e = EXPERIMENTS[setups[0].exp]
+    if (setups[0].population, setups[0].trials) != (e.population, e.trials):
         print(f"note: not the paper's scale (population {setups[0].population}, "
               f"{setups[0].trials} trials)")
-    pool = None if workers == 1 else multiprocessing.get_context("spawn").Pool(workers)
-    try:
+    with evaluator(workers, dask_address) as map_fn:
         for setup, folder in zip(setups, folders):
             prepare_folder(folder, fresh)
+            run_replication(setup, folder, map_fn)
+
+
+@contextlib.contextmanager
+def evaluator(workers: int, dask_address: str | None = None):
+    """The `map` that evaluations run through: plain map, a process pool, or a Dask
+    cluster. All three give the same numbers (each trial rebuilds its world)."""
+    if dask_address:
+        try:
+            from dask.distributed import Client
+        except ImportError:
+            raise UsageError("--dask needs Dask: pip install -r requirements-dask.txt") from None
+        try:
+            client = Client(dask_address, timeout=10)
+        except OSError as e:
+            raise UsageError(f"cannot reach a Dask scheduler at {dask_address} ({e})") from None
+        try:
+            yield lambda fn, items: client.gather(client.map(fn, list(items), pure=False))
+        finally:
+            client.close()
+    elif workers == 1:
+        yield map
+    else:
+        pool = multiprocessing.get_context("spawn").Pool(workers)
+        try:
             # chunksize 1: genomes differ in cost (contacts), so hand them out one by one
-            run_replication(setup, folder, map if pool is None else
-                            functools.partial(pool.map, chunksize=1))
-    finally:
-        if pool is not None:
+            yield functools.partial(pool.map, chunksize=1)
+        finally:
             pool.terminate()
 
 
