@@ -21,6 +21,7 @@ import json
 import multiprocessing
 import os
 import shutil
+import signal
 import sys
 import time
 import math
@@ -977,7 +978,9 @@ def evaluator(workers: int, dask_address: str | None = None):
     elif workers == 1:
         yield map
     else:
-        pool = multiprocessing.get_context("spawn").Pool(workers)
+        # Workers ignore Ctrl-C: the main process alone stops, and stops them cleanly.
+        pool = multiprocessing.get_context("spawn").Pool(workers, signal.signal,
+                                                         (signal.SIGINT, signal.SIG_IGN))
         try:
             # chunksize 1: genomes differ in cost (contacts), so hand them out one by one
             yield functools.partial(pool.map, chunksize=1)

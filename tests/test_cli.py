@@ -161,3 +161,28 @@ def test_an_unwritable_output_folder_is_refused(tmp_path):
     blocker.write_text("")
     proc = cli("--exp", "4.1", *TINY, "--out", blocker, ok=False)
     assert proc.returncode == 2 and "cannot write to" in proc.stderr
+
+
+def test_ctrl_c_keeps_a_checkpoint_that_resumes(tmp_path):
+    """SIGINT to the whole process group, as a terminal's Ctrl-C sends it, with 2 workers."""
+    import os
+    import signal
+    args = [sys.executable, str(ROOT / "grasp.py"), "--exp", "4.1", "--population", "5",
+            "--trials", "2", "--test-trials", "2", "--generations", "4", "--workers", "2",
+            "--seed", "3"]
+    proc = subprocess.Popen(args + ["--out", str(tmp_path / "cut")], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    for line in proc.stdout:
+        if "gen 2/4" in line:
+            os.killpg(proc.pid, signal.SIGINT)
+            break
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130 and "interrupted" in err, err
+    done = [r[0] for r in stats(tmp_path / "cut" / "4.1" / "seed-3")[1:]]
+    assert done[:2] == ["0", "1"] and len(done) < 4
+    resumed = subprocess.run(args + ["--out", str(tmp_path / "cut")], capture_output=True,
+                             text=True, timeout=600)
+    assert "resuming at generation" in resumed.stdout, resumed.stdout + resumed.stderr
+    subprocess.run(args + ["--out", str(tmp_path / "whole")], capture_output=True, text=True,
+                   timeout=600, check=True)
+    assert stats(tmp_path / "cut" / "4.1" / "seed-3") == stats(tmp_path / "whole" / "4.1" / "seed-3")
