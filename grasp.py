@@ -18,13 +18,13 @@ import functools
 import hashlib
 import io
 import json
+import math
 import multiprocessing
 import os
 import shutil
 import signal
 import sys
 import time
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -128,7 +128,7 @@ def base_orientation(twist_deg: float):
 class World:
     """One PyBullet client with the arm, the plane and the trial's object.
 
-    `reset(trial)` rebuilds everything from nothing (resetSimulation), so a trial never
+    `build(trial)` rebuilds everything from nothing (resetSimulation), so a trial never
     depends on what the client simulated before it (tests/test_world.py checks this).
     """
 
@@ -147,7 +147,7 @@ class World:
         self.joint_ids = list(range(len(JOINTS)))
         self.forces = [MAX_TORQUE] * len(JOINTS)
         # The calls made every step, bound once (BulletClient looks each one up per call).
-        cid = self.client._client
+        cid = self.client._client                # BulletClient's physicsClientId
         self.step = functools.partial(pybullet.stepSimulation, physicsClientId=cid)
         self._joint_states = functools.partial(pybullet.getJointStates, physicsClientId=cid)
         self._contacts = functools.partial(pybullet.getContactPoints, physicsClientId=cid)
@@ -456,8 +456,9 @@ class Setup:
     steps: int
     remove_at: int
     physics: Physics = Physics()
-    mutation: float = 0.02
-    elitism: bool = False
+    mutation: float = 0.02      # §3.2
+    elitism: bool = False       # not in §3.2; an option
+    direct: bool = False        # sensor -> motor links besides §4.3's internal neurons; an option
 
     @property
     def experiment(self) -> Experiment:
@@ -466,7 +467,8 @@ class Setup:
     @property
     def architecture(self):
         e = self.experiment
-        return network.Architecture(n_inputs=9 + e.sensors, n_hidden=e.hidden)
+        return network.Architecture(n_inputs=9 + e.sensors, n_hidden=e.hidden,
+                                    direct=self.direct and e.hidden > 0)
 
     @property
     def genome_bits(self) -> int:
@@ -584,7 +586,9 @@ def read_checkpoint(folder: Path, setup: Setup):
         raise UsageError(f"{path} is damaged or truncated ({e}). Nothing was changed. Move it "
                          f"away to resume from nothing, or pass --fresh to start over.") from None
     mine = setup_dict(setup)
-    differ = [k for k in mine if k not in NOT_COMPARED and saved.get(k) != mine[k]]
+    defaults = {f.name: f.default for f in dataclasses.fields(Setup)   # settings added since
+                if f.default is not dataclasses.MISSING and not dataclasses.is_dataclass(f.default)}
+    differ = [k for k in mine if k not in NOT_COMPARED and saved.get(k, defaults.get(k)) != mine[k]]
     if differ:
         lines = "; ".join(f"{k}: checkpoint {saved.get(k)!r}, command {mine[k]!r}" for k in differ)
         raise UsageError(f"{folder} holds a run with other settings ({lines}). Run the same "
@@ -723,13 +727,31 @@ def plot(out_dir: Path, exp: str) -> Path:
     mean = np.mean([c[2][:length] for c in curves], axis=0)
     ax.plot(range(length), mean, lw=2.5, color="k", label=f"mean of {len(curves)} replications")
     ax.set(xlabel="generations", ylabel="% success", ylim=(0, 100),
-           title=f"Figure {e.figure} (§{exp}): best of each generation on {curves and e.test_trials} test trials")
+           title=f"Figure {e.figure} (§{exp}): each generation's best on the test trials")
     ax.legend(loc="lower right")
     path = out_dir / exp / f"figure-{e.figure}.png"
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def ship(out_dir: Path, exp: str) -> Path:
+    """Copy the genome with the best test success of all replications (ties: the later
+    generation) to <out>/best-<exp>.npz, the controller the project ships."""
+    best = None
+    for path in sorted((out_dir / exp).glob("seed-*/genomes/gen-*.npz")):
+        with np.load(path) as f:
+            key = (float(f["test_success"]), int(f["generation"]))
+        if best is None or key > best[0]:
+            best = (key, path)
+    if best is None:
+        raise UsageError(f"no genomes under {out_dir / exp}/seed-*/genomes/: run "
+                         f"`python grasp.py --exp {exp} --out {out_dir}` first")
+    target = out_dir / f"best-{exp}.npz"
+    shutil.copyfile(best[1], target)
+    print(f"{best[1]}: {best[0][0]:.0f}% of the test trials -> {target}")
+    return target
 
 
 CAMERA = dict(eye=(1.9, 1.3, -1.9), target=(0.75, 0.25, -0.1), up=(0.0, 1.0, 0.0))
@@ -854,6 +876,10 @@ def parser() -> argparse.ArgumentParser:
                    "(paper: 100)")
     g.add_argument("--quick", action="store_true", help="NOT the paper's scale: population 20, "
                    "4 trials, 10 test trials, 15 generations, to see evolution work in minutes")
+    g.add_argument("--elitism", action="store_true", help="keep each parent unmutated among "
+                   "its children (not in the paper)")
+    g.add_argument("--direct-links", action="store_true", help="§4.3 only: add sensor -> motor "
+                   "links beside the internal neurons (not in the paper)")
     g = p.add_argument_group("world (assumptions A1, A3; see README)")
     g.add_argument("--gravity", type=float, default=Physics.gravity,
                    help=f"m/s^2 (default {Physics.gravity})")
@@ -873,6 +899,8 @@ def parser() -> argparse.ArgumentParser:
     g.add_argument("--gui", action="store_true", help="with --replay: open PyBullet's window")
     g.add_argument("--plot", action="store_true", help="draw Figure 4, 7 or 10 of --exp from "
                    "the runs in --out")
+    g.add_argument("--ship", action="store_true", help="copy the best genome of --exp's runs "
+                   "in --out (by test success) to <out>/best-<exp>.npz")
     g.add_argument("--snapshots", type=Path, metavar="FILE", help="eight frames of one trial "
                    "of a genome (Figures 5, 8), saved as a PNG beside it")
     g.add_argument("--trajectory", type=Path, metavar="FILE", help="Figure 11: the hand's x-z "
@@ -899,7 +927,8 @@ def setups_from(args) -> list:
                   generations=scale.get("generations", e.generations), population=population,
                   parents=population // 5, trials=scale.get("trials", e.trials),
                   test_trials=scale.get("test_trials", e.test_trials), steps=e.steps,
-                  remove_at=e.remove_at, physics=physics) for k in range(n)]
+                  remove_at=e.remove_at, physics=physics, elitism=args.elitism,
+                  direct=args.direct_links) for k in range(n)]
 
 
 def prepare_folder(folder: Path, fresh: bool):
@@ -931,6 +960,8 @@ def main(argv=None) -> int:
             parser().error("say which experiment: --exp 4.1, 4.2 or 4.3 (or --replay FILE)")
         elif args.plot:
             print(f"wrote {plot(args.out, args.exp)}")
+        elif args.ship:
+            ship(args.out, args.exp)
         else:
             run_experiment(setups_from(args), args.out, args.workers, args.fresh, args.dask)
     except UsageError as e:
