@@ -617,9 +617,37 @@ def say(*args):
     print(*args, flush=True)        # progress lines reach a log file as they happen
 
 
+@contextlib.contextmanager
+def folder_lock(folder: Path):
+    """Refuse a second process on the same run folder (two writers would mix their
+    generations); a lock left by a process that no longer exists is taken over."""
+    lock = folder / "running.lock"
+    try:
+        other = int(lock.read_text())
+        os.kill(other, 0)                       # raises if no such process
+    except (FileNotFoundError, ValueError, ProcessLookupError):
+        pass
+    except PermissionError:                     # exists, owned by someone else
+        raise UsageError(f"{folder} is being run by process {other}; wait for it or stop it") from None
+    else:
+        if other != os.getpid():
+            raise UsageError(f"{folder} is being run by process {other}; wait for it or stop it "
+                             f"(then run the same command again to resume)")
+    lock.write_text(str(os.getpid()))
+    try:
+        yield
+    finally:
+        lock.unlink(missing_ok=True)
+
+
 def run_replication(setup: Setup, folder: Path, map_fn, log=say):
     """Evolve one replication in `folder`, resuming from its checkpoint if there is one."""
     folder.mkdir(parents=True, exist_ok=True)
+    with folder_lock(folder):
+        _run_replication(setup, folder, map_fn, log)
+
+
+def _run_replication(setup: Setup, folder: Path, map_fn, log):
     (folder / "genomes").mkdir(exist_ok=True)
     start = read_checkpoint(folder, setup)
     stats_path = folder / "stats.csv"
@@ -694,7 +722,7 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=say) -> f
         world.client.resetDebugVisualizerCamera(2.6, 200.0, -25.0, (0.6, 0.4, 0.0))
     net = controller_for(setup, genome)
     grasps = 0
-    for k, trial in enumerate(test_trials(setup.exp, n)):
+    for k, trial in enumerate(test_trials(setup.exp, max(n, setup.test_trials))[:n]):
         net.reset()
         out = run_trial(world, net, trial, setup.steps, setup.remove_at, setup.experiment.sensors)
         grasps += out.grasped

@@ -186,3 +186,16 @@ def test_ctrl_c_keeps_a_checkpoint_that_resumes(tmp_path):
     subprocess.run(args + ["--out", str(tmp_path / "whole")], capture_output=True, text=True,
                    timeout=600, check=True)
     assert stats(tmp_path / "cut" / "4.1" / "seed-3") == stats(tmp_path / "whole" / "4.1" / "seed-3")
+
+
+def test_a_second_process_on_the_same_run_is_refused(tmp_path):
+    folder = tmp_path / "4.1" / "seed-1"
+    folder.mkdir(parents=True)
+    (folder / "running.lock").write_text("1")              # a live process (init)
+    proc = cli("--exp", "4.1", *TINY, "--out", tmp_path, ok=False)
+    assert proc.returncode == 2 and "is being run by process 1" in proc.stderr
+    assert not (folder / "stats.csv").exists()
+    (folder / "running.lock").write_text("999999999")      # no such process: a stale lock
+    cli("--exp", "4.1", *TINY, "--out", tmp_path)
+    assert not (folder / "running.lock").exists()
+    assert [r[0] for r in stats(folder)[1:]] == ["0", "1"]
