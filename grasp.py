@@ -82,6 +82,8 @@ class Physics:
     friction: float = 0.7       # pair coefficient (§3.1); Bullet multiplies the two bodies'
                                 # coefficients, so each body gets sqrt(0.7).
     self_collision: bool = True  # robot parts collide with each other (§4.3)
+    solver_iterations: int = 50  # PyBullet's default. Fewer run faster but change behaviour
+                                # (README, Speed): an option, not a default.
     base_twist: float = 195.0   # deg about BASE_AXIS. A2: not in the text (Figure 3 is lost).
                                 # Puts the open hand above and to the left of the object,
                                 # clear of every object of §4.1-§4.3 at the start (>= 3.6 cm),
@@ -156,7 +158,8 @@ class World:
     def build(self, trial: Trial | None):
         c, ph = self.client, self.physics
         c.resetSimulation()
-        c.setPhysicsEngineParameter(fixedTimeStep=TIME_STEP, deterministicOverlappingPairs=1)
+        c.setPhysicsEngineParameter(fixedTimeStep=TIME_STEP, deterministicOverlappingPairs=1,
+                                    numSolverIterations=ph.solver_iterations)
         c.setGravity(0.0, -ph.gravity, 0.0)                  # Y is up (SPEC, §3.1)
         flags = pybullet.URDF_USE_SELF_COLLISION if ph.self_collision else 0
         self.robot = c.loadURDF(str(URDF), BASE_POSITION, base_orientation(ph.base_twist),
@@ -586,9 +589,12 @@ def read_checkpoint(folder: Path, setup: Setup):
         raise UsageError(f"{path} is damaged or truncated ({e}). Nothing was changed. Move it "
                          f"away to resume from nothing, or pass --fresh to start over.") from None
     mine = setup_dict(setup)
-    defaults = {f.name: f.default for f in dataclasses.fields(Setup)   # settings added since
-                if f.default is not dataclasses.MISSING and not dataclasses.is_dataclass(f.default)}
-    differ = [k for k in mine if k not in NOT_COMPARED and saved.get(k, defaults.get(k)) != mine[k]]
+    saved = {**setup_dict(setup_from_dict({**mine, **saved})), **saved}   # settings added
+    saved["physics"] = {**dataclasses.asdict(Physics()), **saved["physics"]}  # since: defaults
+    flat = lambda d: {**{k: v for k, v in d.items() if k != "physics"},
+                      **{f"physics.{k}": v for k, v in d["physics"].items()}}
+    mine, saved = flat(mine), flat(saved)
+    differ = [k for k in mine if k not in NOT_COMPARED and saved.get(k) != mine[k]]
     if differ:
         lines = "; ".join(f"{k}: checkpoint {saved.get(k)!r}, command {mine[k]!r}" for k in differ)
         raise UsageError(f"{folder} holds a run with other settings ({lines}). Run the same "
@@ -913,6 +919,9 @@ def parser() -> argparse.ArgumentParser:
                    help=f"m/s^2 (default {Physics.gravity})")
     g.add_argument("--motor-gain", type=float, default=Physics.motor_gain,
                    help=f"1/s, speed = gain x angle error (default {Physics.motor_gain})")
+    g.add_argument("--solver-iterations", type=positive, default=Physics.solver_iterations,
+                   help=f"PyBullet's constraint solver iterations (default "
+                        f"{Physics.solver_iterations}); fewer are faster but change the physics")
     g = p.add_argument_group("running")
     g.add_argument("--workers", type=positive, default=2, help="processes (default 2)")
     g.add_argument("--out", type=Path, default=Path("runs"), help="output folder (default runs/)")
@@ -950,7 +959,8 @@ def setups_from(args) -> list:
         raise UsageError(f"--population {population}: use a multiple of 5 (the best fifth "
                          f"reproduce with 5 copies each, §3.2)")
     n = args.replications or (1 if args.quick else e.replications)
-    physics = Physics(gravity=args.gravity, motor_gain=args.motor_gain)
+    physics = Physics(gravity=args.gravity, motor_gain=args.motor_gain,
+                      solver_iterations=args.solver_iterations)
     return [Setup(exp=args.exp, seed=args.seed + k,
                   generations=scale.get("generations", e.generations), population=population,
                   parents=population // 5, trials=scale.get("trials", e.trials),
