@@ -858,7 +858,8 @@ def trajectory(path, out_png: Path, n_trials: int = 10) -> Path:
         ax.plot(xyz[:, 0], xyz[:, 2], color="k", lw=2.5 if trial is None else 0.7)
         if trial is not None:
             ax.plot(trial.x, trial.z, "s", color="0.6", ms=4)
-    ax.set(xlabel="x (m)", ylabel="z (m)", aspect="equal",
+    ax.add_patch(plt.Rectangle((0.75, -0.5), 0.5, 1.0, fill=False, ls="--", color="0.5"))
+    ax.set(xlabel="x (m)", ylabel="z (m)", aspect="equal",    # dashed: §4.3's area
            title="Figure 11: hand (palm) path; thick: no object")
     fig.tight_layout()
     fig.savefig(out_png, dpi=120)
