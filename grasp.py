@@ -770,6 +770,9 @@ def plot(out_dir: Path, exp: str) -> Path:
     return path
 
 
+SHIP_MARGIN = 10.0      # points of test success a shipped controller may lose (tests/test_shipped.py)
+
+
 def ship(out_dir: Path, exp: str) -> Path:
     """Copy the genome with the best test success of all replications (ties: the later
     generation) to <out>/best-<exp>.npz, the controller the project ships."""
@@ -782,6 +785,10 @@ def ship(out_dir: Path, exp: str) -> Path:
     if best is None:
         raise UsageError(f"no genomes under {out_dir / exp}/seed-*/genomes/: run "
                          f"`python grasp.py --exp {exp} --out {out_dir}` first")
+    if best[0][0] <= SHIP_MARGIN:        # its test (recorded - 10 points) could not fail
+        raise UsageError(f"the best genome ({best[1]}) grasps only {best[0][0]:.0f}% of the test "
+                         f"trials; a shipped controller must beat {SHIP_MARGIN:.0f}% so that "
+                         f"tests/test_shipped.py can catch a change that breaks grasping")
     target = out_dir / f"best-{exp}.npz"
     shutil.copyfile(best[1], target)
     print(f"{best[1]}: {best[0][0]:.0f}% of the test trials -> {target}")
@@ -982,8 +989,15 @@ def prepare_folder(folder: Path, fresh: bool):
         raise UsageError(f"cannot write to {folder} ({e.strerror}); choose a writable --out") from None
 
 
+def stop(signum, frame):
+    raise KeyboardInterrupt     # `kill PID` stops a run as cleanly as Ctrl-C does
+
+
 def main(argv=None) -> int:
     args = parser().parse_args(argv)
+    signal.signal(signal.SIGTERM, stop)
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:   # started in the background by a
+        signal.signal(signal.SIGINT, signal.default_int_handler)   # shell: Ctrl-C ignored
     try:
         if args.replay:
             replay(args.replay, args.exp, args.test_trials, args.gui)

@@ -19,6 +19,7 @@ def test_shipped_controller_still_grasps(path):
     setup = grasp.setup_from_dict(saved)
     with np.load(path) as f:
         recorded = float(f["test_success"])
+    assert recorded > grasp.SHIP_MARGIN, "a controller this weak makes the check below vacuous"
     grasps = sum(map(partial(grasp.test_one, genome=genome, setup=setup), range(setup.test_trials)))
     success = 100.0 * grasps / setup.test_trials
-    assert success >= recorded - 10.0, f"{path.name}: {success:.0f}% now, {recorded:.0f}% recorded"
+    assert success >= recorded - grasp.SHIP_MARGIN, f"{path.name}: {success:.0f}% now, {recorded:.0f}% recorded"
