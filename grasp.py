@@ -588,12 +588,14 @@ def read_checkpoint(folder: Path, setup: Setup):
     except Exception as e:
         raise UsageError(f"{path} is damaged or truncated ({e}). Nothing was changed. Move it "
                          f"away to resume from nothing, or pass --fresh to start over.") from None
-    mine = setup_dict(setup)
-    saved = {**setup_dict(setup_from_dict({**mine, **saved})), **saved}   # settings added
-    saved["physics"] = {**dataclasses.asdict(Physics()), **saved["physics"]}  # since: defaults
+    # Compare setting by setting; a setting added since the checkpoint was written counts
+    # as its default.
     flat = lambda d: {**{k: v for k, v in d.items() if k != "physics"},
                       **{f"physics.{k}": v for k, v in d["physics"].items()}}
-    mine, saved = flat(mine), flat(saved)
+    defaults = {f.name: f.default for f in dataclasses.fields(Setup)
+                if f.default is not dataclasses.MISSING and f.name != "physics"}
+    defaults.update({f"physics.{k}": v for k, v in dataclasses.asdict(Physics()).items()})
+    mine, saved = flat(setup_dict(setup)), {**defaults, **flat(saved)}
     differ = [k for k in mine if k not in NOT_COMPARED and saved.get(k) != mine[k]]
     if differ:
         lines = "; ".join(f"{k}: checkpoint {saved.get(k)!r}, command {mine[k]!r}" for k in differ)

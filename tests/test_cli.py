@@ -199,3 +199,14 @@ def test_a_second_process_on_the_same_run_is_refused(tmp_path):
     cli("--exp", "4.1", *TINY, "--out", tmp_path)
     assert not (folder / "running.lock").exists()
     assert [r[0] for r in stats(folder)[1:]] == ["0", "1"]
+
+
+def test_a_checkpoint_older_than_a_setting_counts_it_as_its_default(tmp_path):
+    setup = tiny_setup()
+    saved = grasp.setup_dict(setup)
+    del saved["direct"], saved["physics"]["solver_iterations"]     # written before they existed
+    np.savez(tmp_path / "checkpoint.npz", generation=2, setup=json.dumps(saved),
+             population=np.zeros((5, setup.genome_bits), np.uint8))
+    assert grasp.read_checkpoint(tmp_path, setup)[0] == 2
+    with pytest.raises(grasp.UsageError, match="direct: checkpoint False, command True"):
+        grasp.read_checkpoint(tmp_path, grasp.dataclasses.replace(setup, direct=True))
