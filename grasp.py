@@ -288,6 +288,7 @@ class Outcome:
     grasped: int                # GP of this trial: 1 or 0 (§3.2)
     touches: int                # NC of this trial (A5: finger segments on the object, per step)
     height: float               # object centre's y at the end, m
+    onsets: int = 0             # times a finger segment began to touch the object (--nc onsets)
     path: list = field(default_factory=list)   # palm positions per step, if asked for
 
 
@@ -296,7 +297,7 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
     """Run one trial of `controller` (sensor list -> 9 outputs in [0, 1]) on `trial`
     (None: no object at all). `sensors` is 6 (§3.1) or 11 (§4.3) contact sensors."""
     world.build(trial)
-    nc, path, eleven = 0, [], sensors == 11
+    nc, onsets, before, path, eleven = 0, 0, set(), [], sensors == 11
     for step in range(steps):
         if step == remove_at:
             world.remove_plane()                                     # §3.2
@@ -312,10 +313,12 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
         if record_path:
             path.append(world.client.getLinkState(world.robot, PALM)[4])
         nc += len(on_object)
+        onsets += len(on_object - before)
+        before = on_object
     _, on_object, _ = world.touches()                                # judged at the end
     height = world.object_height()
     grasped = int(height >= GRASP_HEIGHT and bool(on_object))
-    return Outcome(grasped, nc, height, path)
+    return Outcome(grasped, nc, height, onsets, path)
 
 
 def fitness(grasps: int, touches: int) -> int:
@@ -462,6 +465,8 @@ class Setup:
     mutation: float = 0.02      # §3.2
     elitism: bool = False       # not in §3.2; an option
     direct: bool = False        # sensor -> motor links besides §4.3's internal neurons; an option
+    nc: str = "steps"           # A5: "steps" counts finger segments on the object every step;
+                                # "onsets" counts each new touch once (an alternative reading)
 
     @property
     def experiment(self) -> Experiment:
@@ -497,7 +502,7 @@ def evaluate(genome, generation: int, setup: Setup):
         net.reset()
         out = run_trial(world, net, trial, setup.steps, setup.remove_at, setup.experiment.sensors)
         grasps += out.grasped
-        touches += out.touches
+        touches += out.onsets if setup.nc == "onsets" else out.touches
     return fitness(grasps, touches), grasps
 
 
@@ -922,6 +927,8 @@ def parser() -> argparse.ArgumentParser:
                    "4 trials, 10 test trials, 15 generations, to see evolution work in minutes")
     g.add_argument("--elitism", action="store_true", help="keep each parent unmutated among "
                    "its children (not in the paper)")
+    g.add_argument("--nc", choices=("steps", "onsets"), default=Setup.nc, help="A5, how NC "
+                   "counts touches: per step (default) or each new touch once")
     g.add_argument("--direct-links", action="store_true", help="§4.3 only: add sensor -> motor "
                    "links beside the internal neurons (not in the paper)")
     g = p.add_argument_group("world (assumptions A1, A3; see README)")
@@ -976,7 +983,7 @@ def setups_from(args) -> list:
                   parents=population // 5, trials=scale.get("trials", e.trials),
                   test_trials=scale.get("test_trials", e.test_trials), steps=e.steps,
                   remove_at=e.remove_at, physics=physics, elitism=args.elitism,
-                  direct=args.direct_links) for k in range(n)]
+                  direct=args.direct_links, nc=args.nc) for k in range(n)]
 
 
 def prepare_folder(folder: Path, fresh: bool):

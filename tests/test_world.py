@@ -151,3 +151,11 @@ def test_objects_rest_on_the_plane_with_the_papers_sizes():
         assert WORLD.client.getDynamicsInfo(WORLD.object, -1)[0] == pytest.approx(trial.mass())
     with pytest.raises(ValueError, match="unknown object shape 'cone'"):
         WORLD.build(grasp.Trial("cone", (0.1,), 100, 0))
+
+
+def test_nc_onsets_count_each_new_touch_once():
+    out = grasp.run_trial(WORLD, grasp.Keyframes(grasp.SCRIPTED_GRASP), CUBE, 800, 700)
+    assert 1 <= out.onsets <= 3 * 20 and out.onsets < out.touches / 10   # held for many steps
+    ctl = random_controller(2)
+    again = grasp.run_trial(WORLD, ctl, CUBE, 300, 250)
+    assert again.onsets <= again.touches
