@@ -136,7 +136,6 @@ class World:
 
     def __init__(self, physics: Physics = Physics(), gui: bool = False, visuals: bool = False):
         self.physics = physics
-        self.gui = gui
         self.visuals = visuals or gui           # object colours are only needed to look at it
         self.client = BulletClient(pybullet.GUI if gui else pybullet.DIRECT)
         self.robot = self.plane = self.object = None
