@@ -77,9 +77,9 @@ class Network:
         if h == 0:
             self.w_out = blocks["w_out"].reshape(o, i)
         else:
-            self.w_in = blocks["w_in"].reshape(h, i)
-            self.w_rec = blocks["w_rec"].reshape(h, h)
-            self.w_hid = np.hstack([self.w_in, self.w_rec])   # both at once: [sensors, O(t-1)]
+            # Sensors -> internal and internal -> internal side by side, applied at once to
+            # [sensors, O(t-1)].
+            self.w_hid = np.hstack([blocks["w_in"].reshape(h, i), blocks["w_rec"].reshape(h, h)])
             self.b_hid = blocks["b_hid"]
             self.tau = blocks["tau"]
             self.w_out = blocks["w_out"].reshape(o, h)
