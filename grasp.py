@@ -75,8 +75,8 @@ C_BODY_A, C_BODY_B, C_LINK_A, C_LINK_B, C_POS_A, C_POS_B, C_DISTANCE = 1, 2, 3, 
 class Physics:
     """What the paper leaves open about the world; defaults argued in the README."""
     gravity: float = 0.5        # m/s^2 along -Y. A1: the number is lost ("m/ds 2"). SPEC's
-                                # 0.98 leaves the 10 Nm shoulder unable to lift anything at
-                                # x = 1 m (it needs ~21 Nm there); 0.5 is the largest value
+                                # 0.98 leaves the 10 Nm shoulder unable to hold the arm over
+                                # the object (18-20 Nm, World.holding_torques); 0.5 is the largest value
                                 # tried at which the scripted grasps lift their objects (README).
     motor_gain: float = 10.0    # 1/s, speed = gain * (desired - current). A3: not given.
     friction: float = 0.7       # pair coefficient (§3.1); Bullet multiplies the two bodies'
@@ -277,6 +277,33 @@ class World:
         if self.object is None:
             return float("nan")
         return self.client.getBasePositionAndOrientation(self.object)[0][1]
+
+    def holding_torques(self, angles) -> list:
+        """Torque (Nm) each motor must give to hold the arm still at `angles` (rad) under
+        this world's gravity, alone (no contacts, no object): the slope of the arm's
+        potential energy, by central differences. Above MAX_TORQUE a motor cannot hold the
+        posture (A1, README). Leaves the arm at `angles`.
+
+        Not PyBullet's calculateInverseDynamics: it ignores a fixed base's orientation
+        (bullet3 #2876) and so puts gravity along our tilted base's axis (it gives 0 Nm
+        for R_Joint1 in every posture)."""
+        c, links = self.client, list(range(len(JOINTS)))
+        masses = [c.getDynamicsInfo(self.robot, link)[0] for link in links]
+
+        def energy(q):
+            for j, a in enumerate(q):
+                c.resetJointState(self.robot, j, a, 0.0)
+            states = c.getLinkStates(self.robot, links, computeForwardKinematics=True)
+            return self.physics.gravity * sum(m * s[0][1] for m, s in zip(masses, states))
+
+        h, torques = 1e-5, []
+        for j in links:
+            up, down = list(angles), list(angles)
+            up[j] += h
+            down[j] -= h
+            torques.append((energy(up) - energy(down)) / (2 * h))
+        energy(angles)
+        return torques
 
 
 # ----------------------------------------------------------------------------------------

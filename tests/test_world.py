@@ -159,3 +159,39 @@ def test_nc_onsets_count_each_new_touch_once():
     ctl = random_controller(2)
     again = grasp.run_trial(WORLD, ctl, CUBE, 300, 250)
     assert again.onsets <= again.touches
+
+
+def test_holding_torques_hold_the_arm_still():
+    """World.holding_torques against the simulator itself: applied as motor torques they
+    keep the arm still (no motor, it falls), in the initial posture and above-left of the
+    object (the scripted grasp's second pose with the wrist and fingers as at the start, so
+    that no joint is at a limit and nothing touches)."""
+    world = grasp.World()
+    c, joints = world.client, world.joint_ids
+    above_left = grasp.SCRIPTED_GRASP[1][1][:5] + (30, 0, 0, 0)
+    for pose in (grasp.INITIAL_POSTURE_DEG, above_left):
+        moved = {}
+        for name, hold in (("held", True), ("free", False)):
+            world.build(None)
+            q = list(np.radians(pose))
+            torques = world.holding_torques(q) if hold else [0.0] * len(joints)
+            c.setJointMotorControlArray(world.robot, joints, pybullet.VELOCITY_CONTROL,
+                                        forces=[0.0] * len(joints))      # motors off
+            for _ in range(40):
+                c.setJointMotorControlArray(world.robot, joints, pybullet.TORQUE_CONTROL,
+                                            forces=torques)
+                c.stepSimulation()
+            moved[name] = np.degrees(np.abs(np.array(world.joint_angles()) - q)).max()
+        assert moved["held"] < 0.05 and moved["free"] > 1.0, moved
+
+
+def test_spec_gravity_overloads_the_shoulder_near_the_object():
+    """A1 (README): at SPEC's 0.98 m/s^2 the shoulder (E_Joint1) needs ~18 Nm, far above its
+    10 Nm, to hold the arm above-left of the object (the scripted grasp's second pose); at
+    the default gravity it needs less than 10 Nm."""
+    pose = list(np.radians(grasp.SCRIPTED_GRASP[1][1]))
+    shoulder = grasp.JOINTS.index("E_Joint1")
+    spec = abs(grasp.World(grasp.Physics(gravity=0.98)).holding_torques(pose)[shoulder])
+    ours = abs(grasp.World().holding_torques(pose)[shoulder])
+    assert spec > 1.7 * grasp.MAX_TORQUE
+    assert ours < grasp.MAX_TORQUE
