@@ -722,7 +722,7 @@ def _run_replication(setup: Setup, folder: Path, map_fn, log):
                      lambda f: np.savez(f, generation=generation + 1, population=children,
                                         setup=json.dumps(setup_dict(setup))))
         left = (time.time() - t_start) / (generation + 1 - first) * (setup.generations - generation - 1)
-        log(f"{setup.exp} seed {setup.seed} gen {generation + 1}/{setup.generations}  "
+        log(f"{setup.exp} seed {setup.seed} gen {generation} ({generation + 1}/{setup.generations} done)  "
             f"best {fits[best]:.0f}  mean {fits.mean():.0f}  grasps {results[best][1]}/{setup.trials}  "
             f"test {success:.0f}%  {seconds:.1f}s  left ~{_duration(left)}")
 

@@ -35,7 +35,7 @@ def runs(tmp_path_factory):
     out = tmp_path_factory.mktemp("runs")
     for exp in grasp.EXPERIMENTS:
         proc = cli("--exp", exp, *TINY, "--out", out)
-        assert f"{exp} seed 1 gen 2/2" in proc.stdout
+        assert f"{exp} seed 1 gen 1 (2/2 done)" in proc.stdout
     return out
 
 
@@ -173,7 +173,7 @@ def test_ctrl_c_keeps_a_checkpoint_that_resumes(tmp_path):
     proc = subprocess.Popen(args + ["--out", str(tmp_path / "cut")], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, start_new_session=True)
     for line in proc.stdout:
-        if "gen 2/4" in line:
+        if "(2/4 done)" in line:
             os.killpg(proc.pid, signal.SIGINT)
             break
     _, err = proc.communicate(timeout=120)
