@@ -599,8 +599,23 @@ def load_genome(path) -> tuple:
     return genome, setup
 
 
+# Settings added after runs were already on disk, with the value every run made before them
+# used. A record without one is read with this value, never with today's default (the
+# default of nc changed after runs without it had been recorded).
+BEFORE_RECORDED = {"nc": "steps", "direct": False, "physics.solver_iterations": 50}
+
+
+def complete(d: dict) -> dict:
+    """A setup dict as a run saved it, with the settings it predates filled in."""
+    d = {**d, "physics": dict(d["physics"])}
+    for key, value in BEFORE_RECORDED.items():
+        group, name = (d["physics"], key[len("physics."):]) if key.startswith("physics.") else (d, key)
+        group.setdefault(name, value)
+    return d
+
+
 def setup_from_dict(d: dict) -> Setup:
-    d = {k: v for k, v in d.items() if k not in NOT_COMPARED}
+    d = {k: v for k, v in complete(d).items() if k not in NOT_COMPARED}
     d["physics"] = Physics(**d["physics"])
     return Setup(**d)
 
@@ -620,13 +635,10 @@ def read_checkpoint(folder: Path, setup: Setup):
         raise UsageError(f"{path} is damaged or truncated ({e}). Nothing was changed. Move it "
                          f"away to resume from nothing, or pass --fresh to start over.") from None
     # Compare setting by setting; a setting added since the checkpoint was written counts
-    # as its default.
+    # as the value runs had before it (BEFORE_RECORDED).
     flat = lambda d: {**{k: v for k, v in d.items() if k != "physics"},
                       **{f"physics.{k}": v for k, v in d["physics"].items()}}
-    defaults = {f.name: f.default for f in dataclasses.fields(Setup)
-                if f.default is not dataclasses.MISSING and f.name != "physics"}
-    defaults.update({f"physics.{k}": v for k, v in dataclasses.asdict(Physics()).items()})
-    mine, saved = flat(setup_dict(setup)), {**defaults, **flat(saved)}
+    mine, saved = flat(setup_dict(setup)), flat(complete(saved))
     differ = [k for k in mine if k not in NOT_COMPARED and saved.get(k) != mine[k]]
     if differ:
         lines = "; ".join(f"{k}: checkpoint {saved.get(k)!r}, command {mine[k]!r}" for k in differ)

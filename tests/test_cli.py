@@ -1,5 +1,6 @@
 """The command line: every experiment end to end on a tiny budget, resume, bad input."""
 import csv
+import dataclasses
 import json
 import multiprocessing
 import subprocess
@@ -201,12 +202,23 @@ def test_a_second_process_on_the_same_run_is_refused(tmp_path):
     assert [r[0] for r in stats(folder)[1:]] == ["0", "1"]
 
 
-def test_a_checkpoint_older_than_a_setting_counts_it_as_its_default(tmp_path):
-    setup = tiny_setup()
-    saved = grasp.setup_dict(setup)
-    del saved["direct"], saved["physics"]["solver_iterations"]     # written before they existed
-    np.savez(tmp_path / "checkpoint.npz", generation=2, setup=json.dumps(saved),
-             population=np.zeros((5, setup.genome_bits), np.uint8))
-    assert grasp.read_checkpoint(tmp_path, setup)[0] == 2
+def test_records_older_than_a_setting_are_read_with_the_value_they_ran_with(tmp_path):
+    """A run recorded before `nc`, `direct` and `solver_iterations` existed counted NC per
+    step, without direct links, with 50 solver iterations: that is how its checkpoint and
+    genomes are read, whatever today's defaults are, so it resumes only under its own
+    settings."""
+    old = grasp.setup_dict(grasp.Setup(exp="4.1", seed=1, generations=3, population=5,
+                                       parents=1, trials=2, test_trials=2, steps=800,
+                                       remove_at=700))
+    del old["nc"], old["direct"], old["physics"]["solver_iterations"]
+    setup = grasp.setup_from_dict(old)
+    assert (setup.nc, setup.direct, setup.physics.solver_iterations) == ("steps", False, 50)
+    folder = tmp_path / "4.1" / "seed-1"
+    folder.mkdir(parents=True)
+    np.savez(folder / "checkpoint.npz", generation=1, setup=json.dumps(old),
+             population=np.zeros((5, setup.genome_bits), dtype=np.uint8))
+    assert grasp.read_checkpoint(folder, setup)[0] == 1
+    with pytest.raises(grasp.UsageError, match="nc: checkpoint 'steps', command 'onsets'"):
+        grasp.read_checkpoint(folder, dataclasses.replace(setup, nc="onsets"))
     with pytest.raises(grasp.UsageError, match="direct: checkpoint False, command True"):
-        grasp.read_checkpoint(tmp_path, grasp.dataclasses.replace(setup, direct=True))
+        grasp.read_checkpoint(folder, dataclasses.replace(setup, direct=True))
