@@ -62,8 +62,8 @@ def spread(values):
 
 
 def loop_figures(setup, cases, repeats):
-    world = grasp.World(setup.physics)
-    for name, make_controller, trial in cases:
+    for name, make_controller, trial, physics in cases:
+        world = grasp.World(physics)
         full, bare = [], []
         for _ in range(repeats):
             commands = []
@@ -144,9 +144,10 @@ def main():
                             trials=2, test_trials=1, steps=e.steps, remove_at=e.remove_at)
         trial = grasp.Trial("cube", (0.2,), 300.0, 0.0)
         cases = [(f"{exp} random genome (contact-light)",
-                  lambda s=setup: grasp.controller_for(s, random_genome(s, 1)), trial),
-                 (f"{exp} scripted grasp (contact-heavy)",
-                  lambda: grasp.Keyframes(grasp.SCRIPTED_GRASP), trial)]
+                  lambda s=setup: grasp.controller_for(s, random_genome(s, 1)), trial,
+                  setup.physics),
+                 (f"{exp} scripted grasp (contact-heavy)",       # in the world it holds in
+                  lambda: grasp.Keyframes(grasp.SCRIPTED_GRASP), trial, grasp.SCRIPTED_PHYSICS)]
         print(f"§{exp}: steps per second of one trial, one core")
         loop_figures(setup, cases, args.repeats)
         genomes = [random_genome(setup, k) for k in range(args.genomes)]

@@ -74,10 +74,11 @@ C_BODY_A, C_BODY_B, C_LINK_A, C_LINK_B, C_POS_A, C_POS_B, C_DISTANCE = 1, 2, 3, 
 @dataclass(frozen=True)
 class Physics:
     """What the paper leaves open about the world; defaults argued in the README."""
-    gravity: float = 0.5        # m/s^2 along -Y. A1: the number is lost ("m/ds 2"). SPEC's
+    gravity: float = 0.25       # m/s^2 along -Y. A1: the number is lost ("m/ds 2"). SPEC's
                                 # 0.98 leaves the 10 Nm shoulder unable to hold the arm over
-                                # the object (18-20 Nm, World.holding_torques); 0.5 is the largest value
-                                # tried at which the scripted grasps lift their objects (README).
+                                # the object (18-20 Nm, World.holding_torques); at 0.5 it holds
+                                # most postures there with little to spare, at 0.25 all of
+                                # them, and only at 0.25 did evolution learn to grasp (README).
     motor_gain: float = 10.0    # 1/s, speed = gain * (desired - current). A3: not given.
     friction: float = 0.7       # pair coefficient (§3.1); Bullet multiplies the two bodies'
                                 # coefficients, so each body gets sqrt(0.7).
@@ -366,7 +367,11 @@ SCRIPTED_GRASP = (
 # (step, desired angles in deg, in JOINTS order): start -> above-left of the object, fingers
 # open -> down beside it -> close the fingers -> lift. Found offline by inverse kinematics on
 # palm poses, then refined by trial and error in the simulator (README, "A grasp is possible").
-# It lifts §4.1's 20 cm cube and 12.5 cm sphere, as tests/test_scripted.py checks.
+# It lifts §4.1's 20 cm cube and 12.5 cm sphere, as tests/test_scripted.py checks, in the
+# world it was tuned in, SCRIPTED_PHYSICS: at gravity 0.5 the arm sags below its targets and
+# the keyframes count on that. At the default 0.25 it lifts them only to 0.15-0.19 m (a
+# closed-loop, evolved controller grasps there: tests/test_shipped.py).
+SCRIPTED_PHYSICS = Physics(gravity=0.5)
 
 
 SCRIPTED_BAR_GRASP = (
@@ -491,8 +496,10 @@ class Setup:
     mutation: float = 0.02      # §3.2
     elitism: bool = False       # not in §3.2; an option
     direct: bool = False        # sensor -> motor links besides §4.3's internal neurons; an option
-    nc: str = "steps"           # A5: "steps" counts finger segments on the object every step;
-                                # "onsets" counts each new touch once (an alternative reading)
+    nc: str = "onsets"          # A5: "onsets" counts each new touch of a finger segment once
+                                # (the paper's "number of collisions"); "steps" counts finger
+                                # segments on the object at every step (SPEC's reading), which
+                                # outweighs grasps (README).
 
     @property
     def experiment(self) -> Experiment:
@@ -966,7 +973,7 @@ def parser() -> argparse.ArgumentParser:
     g.add_argument("--elitism", action="store_true", help="keep each parent unmutated among "
                    "its children (not in the paper)")
     g.add_argument("--nc", choices=("steps", "onsets"), default=Setup.nc, help="A5, how NC "
-                   "counts touches: per step (default) or each new touch once")
+                   "counts touches: each new touch once (default) or per step")
     g.add_argument("--direct-links", action="store_true", help="§4.3 only: add sensor -> motor "
                    "links beside the internal neurons (not in the paper)")
     g = p.add_argument_group("world (assumptions A1, A3; see README)")

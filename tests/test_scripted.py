@@ -2,7 +2,9 @@
 
 A hand-written, open-loop controller (grasp.SCRIPTED_GRASP) reaches, grasps and lifts the
 objects of §4.1 so that they are still held above 25 cm after the plane is removed; a
-second one does the same for a §4.2 bar. The fingertips reach the whole area of §4.3, and
+second one does the same for a §4.2 bar. Both were tuned at gravity 0.5
+(grasp.SCRIPTED_PHYSICS); at the default 0.25 the evolved controllers of results/ show that
+grasping works (tests/test_shipped.py). The fingertips reach the whole area of §4.3, and
 no object of any experiment starts inside the arm.
 """
 import numpy as np
@@ -11,7 +13,7 @@ import pytest
 
 import grasp
 
-WORLD = grasp.World()
+WORLD = grasp.World(grasp.SCRIPTED_PHYSICS)   # the world the keyframes were tuned in
 
 
 @pytest.mark.parametrize("trial,keyframes,steps,remove_at", [

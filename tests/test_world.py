@@ -118,7 +118,9 @@ def test_without_a_grasp_the_object_falls_when_the_plane_goes():
     WORLD.build(CUBE)
     out = grasp.run_trial(WORLD, grasp.Keyframes([(0, list(grasp.INITIAL_POSTURE_DEG))]),
                           CUBE, steps=400, remove_at=100)
-    assert out.grasped == 0 and out.touches == 0 and out.height < -0.3   # 1.5 s of free fall
+    fall = 0.5 * WORLD.physics.gravity * (300 * grasp.TIME_STEP) ** 2     # 1.5 s of free fall
+    assert out.grasped == 0 and out.touches == 0
+    assert out.height == pytest.approx(CUBE.half_height() - fall, abs=0.01)
 
 
 def test_a_trial_does_not_depend_on_what_ran_before():
@@ -154,8 +156,9 @@ def test_objects_rest_on_the_plane_with_the_papers_sizes():
 
 
 def test_nc_onsets_count_each_new_touch_once():
-    out = grasp.run_trial(WORLD, grasp.Keyframes(grasp.SCRIPTED_GRASP), CUBE, 800, 700)
-    assert 1 <= out.onsets <= 3 * 20 and out.onsets < out.touches / 10   # held for many steps
+    out = grasp.run_trial(grasp.World(grasp.SCRIPTED_PHYSICS), grasp.Keyframes(grasp.SCRIPTED_GRASP),
+                          CUBE, 800, 700)
+    assert out.grasped and 1 <= out.onsets <= 3 * 20 and out.onsets < out.touches / 10   # held for many steps
     ctl = random_controller(2)
     again = grasp.run_trial(WORLD, ctl, CUBE, 300, 250)
     assert again.onsets <= again.touches
@@ -177,7 +180,7 @@ def test_holding_torques_hold_the_arm_still():
             torques = world.holding_torques(q) if hold else [0.0] * len(joints)
             c.setJointMotorControlArray(world.robot, joints, pybullet.VELOCITY_CONTROL,
                                         forces=[0.0] * len(joints))      # motors off
-            for _ in range(40):
+            for _ in range(80):
                 c.setJointMotorControlArray(world.robot, joints, pybullet.TORQUE_CONTROL,
                                             forces=torques)
                 c.stepSimulation()
