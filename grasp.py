@@ -712,8 +712,9 @@ def _run_replication(setup: Setup, folder: Path, map_fn, log):
     done = 0 if start is None else start[0]
     rows = [r for r in read_stats(stats_path) if int(r[0]) < done]   # drop rows past the checkpoint
     write_atomic(stats_path, lambda f: f.write(_csv_text([STATS_HEADER] + rows)))
-    write_atomic(folder / "config.json",
-                 lambda f: f.write(json.dumps(setup_dict(setup), indent=2).encode()))
+    if start is None:           # a resumed run keeps the record of the code that started it
+        write_atomic(folder / "config.json",
+                     lambda f: f.write(json.dumps(setup_dict(setup), indent=2).encode()))
     if done >= setup.generations:
         log(f"{setup.exp} seed {setup.seed}: already complete ({done} generations)")
         return
@@ -811,7 +812,8 @@ def plot(out_dir: Path, exp: str) -> Path:
     ax.plot(best[1], best[2], lw=0.8, color="k", label=f"best replication ({best[0]})")
     length = min(len(c[2]) for c in curves)
     mean = np.mean([c[2][:length] for c in curves], axis=0)
-    ax.plot(range(length), mean, lw=2.5, color="k", label=f"mean of {len(curves)} replications")
+    plural = "s" * (len(curves) != 1)
+    ax.plot(range(length), mean, lw=2.5, color="k", label=f"mean of {len(curves)} replication{plural}")
     ax.set(xlabel="generations", ylabel="% success", ylim=(0, 100),
            title=f"Figure {e.figure} (§{exp}): each generation's best on the test trials")
     ax.legend(loc="lower right")

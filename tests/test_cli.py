@@ -54,10 +54,16 @@ def test_every_experiment_runs_to_its_final_save(runs, exp):
 
 
 def test_running_again_resumes_a_finished_run_without_redoing_it(runs):
-    before = stats(runs / "4.1" / "seed-1", drop_seconds=False)
+    folder = runs / "4.1" / "seed-1"
+    before = stats(folder, drop_seconds=False)
+    config = json.loads((folder / "config.json").read_text())
+    config["code_version"] = "started-by-older-code"
+    (folder / "config.json").write_text(json.dumps(config))
     proc = cli("--exp", "4.1", *TINY, "--out", runs)
     assert "already complete" in proc.stdout
-    assert stats(runs / "4.1" / "seed-1", drop_seconds=False) == before
+    assert stats(folder, drop_seconds=False) == before
+    # the record of the code that made the run is kept
+    assert json.loads((folder / "config.json").read_text())["code_version"] == "started-by-older-code"
 
 
 def test_replay_plot_snapshots_trajectory(runs):
