@@ -810,13 +810,15 @@ def plot(out_dir: Path, exp: str) -> Path:
     fig, ax = plt.subplots(figsize=(6, 4))
     best = max(curves, key=lambda c: max(c[2]))
     ax.plot(best[1], best[2], lw=0.8, color="k", label=f"best replication ({best[0]})")
-    length = min(len(c[2]) for c in curves)
-    mean = np.mean([c[2][:length] for c in curves], axis=0)
-    plural = "s" * (len(curves) != 1)
-    ax.plot(range(length), mean, lw=2.5, color="k", label=f"mean of {len(curves)} replication{plural}")
+    length = max(len(c[2]) for c in curves)     # the mean is over the replications that got
+    done = [c[2] for c in curves if len(c[2]) == length]      # furthest: one still running
+    label = f"mean of {len(done)} replication{'s' * (len(done) != 1)}"   # would cut it short
+    if len(done) < len(curves):
+        label += f" ({len(curves) - len(done)} unfinished left out)"
+    ax.plot(range(length), np.mean(done, axis=0), lw=2.5, color="k", label=label)
     ax.set(xlabel="generations", ylabel="% success", ylim=(0, 100),
            title=f"Figure {e.figure} (§{exp}): each generation's best on the test trials")
-    ax.legend(loc="lower right")
+    ax.legend(loc="best")
     path = out_dir / exp / f"figure-{e.figure}.png"
     fig.tight_layout()
     fig.savefig(path, dpi=120)
