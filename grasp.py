@@ -560,11 +560,17 @@ class UsageError(Exception):
     """Bad input from the user: the message says what is wrong and what would be right."""
 
 
+@functools.cache
 def code_version() -> str:
+    """A hash of the sources, taken once when this module is imported: a record names the
+    code that ran, even if the files are edited while a run goes on."""
     digest = hashlib.sha256()
     for name in ("grasp.py", "ga.py", "network.py", "robot.urdf"):
         digest.update((Path(__file__).resolve().parent / name).read_bytes())
     return digest.hexdigest()[:12]
+
+
+code_version()
 
 
 def setup_dict(setup: Setup) -> dict:

@@ -228,3 +228,10 @@ def test_records_older_than_a_setting_are_read_with_the_value_they_ran_with(tmp_
         grasp.read_checkpoint(folder, dataclasses.replace(setup, nc="onsets"))
     with pytest.raises(grasp.UsageError, match="direct: checkpoint False, command True"):
         grasp.read_checkpoint(folder, dataclasses.replace(setup, direct=True))
+
+
+def test_the_code_version_is_the_code_that_was_imported(monkeypatch):
+    """Editing the sources during a run must not change the version its records name."""
+    version = grasp.code_version()
+    monkeypatch.setattr(grasp.Path, "read_bytes", lambda self: b"edited while running")
+    assert grasp.code_version() == version
