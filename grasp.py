@@ -313,10 +313,14 @@ class World:
 @dataclass
 class Outcome:
     grasped: int                # GP of this trial: 1 or 0 (§3.2)
-    touches: int                # NC of this trial (A5: finger segments on the object, per step)
+    touches: int                # finger segments on the object, summed over steps (--nc steps)
     height: float               # object centre's y at the end, m
-    onsets: int = 0             # times a finger segment began to touch the object (--nc onsets)
+    onsets: int = 0             # times a finger segment began to touch the object (A5 default)
     path: list = field(default_factory=list)   # palm positions per step, if asked for
+
+    def nc(self, counting: str) -> int:
+        """NC of this trial (§3.2) as `counting` reads it: "onsets" or "steps" (A5)."""
+        return self.onsets if counting == "onsets" else self.touches
 
 
 def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_at: int,
@@ -535,7 +539,7 @@ def evaluate(genome, generation: int, setup: Setup):
         net.reset()
         out = run_trial(world, net, trial, setup.steps, setup.remove_at, setup.experiment.sensors)
         grasps += out.grasped
-        touches += out.onsets if setup.nc == "onsets" else out.touches
+        touches += out.nc(setup.nc)
     return fitness(grasps, touches), grasps
 
 
@@ -622,8 +626,10 @@ def complete(d: dict) -> dict:
     """A setup dict as a run saved it, with the settings it predates filled in."""
     d = {**d, "physics": dict(d["physics"])}
     for key, value in BEFORE_RECORDED.items():
-        group, name = (d["physics"], key[len("physics."):]) if key.startswith("physics.") else (d, key)
-        group.setdefault(name, value)
+        if key.startswith("physics."):
+            d["physics"].setdefault(key[len("physics."):], value)
+        else:
+            d.setdefault(key, value)
     return d
 
 
@@ -793,7 +799,7 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=say) -> f
         grasps += out.grasped
         log(f"trial {k:3d}  {trial.shape:6s} size {', '.join(f'{s:.3f}' for s in trial.size)}  "
             f"density {trial.density:5.0f}  yaw {trial.yaw_deg:5.1f}  at ({trial.x:.2f}, {trial.z:.2f})"
-            f"  -> {'GRASPED' if out.grasped else 'missed '}  height {out.height:.3f}  NC {out.touches}")
+            f"  -> {'GRASPED' if out.grasped else 'missed '}  height {out.height:.3f}  NC {out.nc(setup.nc)}")
     rate = 100.0 * grasps / n
     log(f"success {grasps}/{n} = {rate:.1f}%")
     return rate
@@ -816,9 +822,10 @@ def plot(out_dir: Path, exp: str) -> Path:
     fig, ax = plt.subplots(figsize=(6, 4))
     best = max(curves, key=lambda c: max(c[2]))
     ax.plot(best[1], best[2], lw=0.8, color="k", label=f"best replication ({best[0]})")
-    length = max(len(c[2]) for c in curves)     # the mean is over the replications that got
-    done = [c[2] for c in curves if len(c[2]) == length]      # furthest: one still running
-    label = f"mean of {len(done)} replication{'s' * (len(done) != 1)}"   # would cut it short
+    # The mean is over the replications that got furthest: one still running would cut it short.
+    length = max(len(c[2]) for c in curves)
+    done = [c[2] for c in curves if len(c[2]) == length]
+    label = f"mean of {len(done)} replication{'s' * (len(done) != 1)}"
     if len(done) < len(curves):
         label += f" ({len(curves) - len(done)} unfinished left out)"
     ax.plot(range(length), np.mean(done, axis=0), lw=2.5, color="k", label=label)

@@ -178,6 +178,8 @@ def test_holding_torques_hold_the_arm_still():
             world.build(None)
             q = list(np.radians(pose))
             torques = world.holding_torques(q) if hold else [0.0] * len(joints)
+            for j, a in enumerate(q):                # both start at rest in the pose
+                c.resetJointState(world.robot, j, a, 0.0)
             c.setJointMotorControlArray(world.robot, joints, pybullet.VELOCITY_CONTROL,
                                         forces=[0.0] * len(joints))      # motors off
             for _ in range(80):
