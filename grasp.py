@@ -805,26 +805,58 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=say) -> f
     return rate
 
 
+def replications(out_dir: Path, exp: str) -> list:
+    """(folder name, generations, test success of each generation's best, seconds) of every
+    replication of `exp` under `out_dir`."""
+    curves = []
+    for folder in sorted((out_dir / exp).glob("seed-*")):
+        rows = read_stats(folder / "stats.csv")
+        if rows:
+            curves.append((folder.name, [int(r[0]) for r in rows], [float(r[4]) for r in rows],
+                           sum(float(r[5]) for r in rows)))
+    if not curves:
+        raise UsageError(f"no stats.csv under {out_dir / exp}/seed-*/: run "
+                         f"`python grasp.py --exp {exp} --out {out_dir}` first")
+    return curves
+
+
+def furthest(curves) -> list:
+    """The success curves of the replications that got furthest: the mean is taken over these,
+    since one still running would cut it short."""
+    length = max(len(c[2]) for c in curves)
+    return [c[2] for c in curves if len(c[2]) == length]
+
+
+def summary(out_dir: Path, exp: str) -> str:
+    """The figures the paper reports (§4: the best replication's best, and the best of the
+    mean over replications), for the README's table, one line per replication."""
+    curves = replications(out_dir, exp)
+    lines = []
+    for name, gens, success, seconds in curves:
+        last = success[-10:]
+        lines.append(f"{name}: {len(gens)} generations in {seconds / 60:.0f} min, best "
+                     f"{max(success):.0f}% (generation {gens[int(np.argmax(success))]}), last "
+                     f"{len(last)} {min(last):.0f}-{max(last):.0f}% (mean {np.mean(last):.1f}%), "
+                     f"mean over all {np.mean(success):.1f}%")
+    done = furthest(curves)
+    mean, length = np.mean(done, axis=0), len(done[0])
+    lines.append(f"mean of the {len(done)} replication{'s' * (len(done) != 1)} with {length} "
+                 f"generations: up to {mean.max():.1f}% (generation {int(np.argmax(mean))}), "
+                 f"{mean[-1]:.1f}% at the last")
+    return "\n".join(lines)
+
+
 def plot(out_dir: Path, exp: str) -> Path:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    folders = sorted((out_dir / exp).glob("seed-*"))
-    curves = []
-    for folder in folders:
-        rows = read_stats(folder / "stats.csv")
-        if rows:
-            curves.append((folder.name, [int(r[0]) for r in rows], [float(r[4]) for r in rows]))
-    if not curves:
-        raise UsageError(f"no stats.csv under {out_dir / exp}/seed-*/: run "
-                         f"`python grasp.py --exp {exp} --out {out_dir}` first")
+    curves = replications(out_dir, exp)
     e = EXPERIMENTS[exp]
     fig, ax = plt.subplots(figsize=(6, 4))
     best = max(curves, key=lambda c: max(c[2]))
     ax.plot(best[1], best[2], lw=0.8, color="k", label=f"best replication ({best[0]})")
-    # The mean is over the replications that got furthest: one still running would cut it short.
-    length = max(len(c[2]) for c in curves)
-    done = [c[2] for c in curves if len(c[2]) == length]
+    done = furthest(curves)
+    length = len(done[0])
     label = f"mean of {len(done)} replication{'s' * (len(done) != 1)}"
     if len(done) < len(curves):
         label += f" ({len(curves) - len(done)} unfinished left out)"
@@ -1084,6 +1116,7 @@ def main(argv=None) -> int:
             parser().error("say which experiment: --exp 4.1, 4.2 or 4.3 (or --replay FILE)")
         elif args.plot:
             print(f"wrote {plot(args.out, args.exp)}")
+            print(summary(args.out, args.exp))
         elif args.ship:
             ship(args.out, args.exp)
         else:

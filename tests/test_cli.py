@@ -72,6 +72,7 @@ def test_replay_plot_snapshots_trajectory(runs):
     assert "trial   0" in proc.stdout and "success" in proc.stdout
     proc = cli("--exp", "4.1", "--plot", "--out", runs)
     assert (runs / "4.1" / "figure-4.png").stat().st_size > 1000
+    assert "seed-1: 2 generations" in proc.stdout and "mean of the 1 replication" in proc.stdout
     proc = cli("--snapshots", genome)
     assert genome.with_suffix(".snapshots.png").stat().st_size > 1000
     genome43 = runs / "4.3" / "seed-1" / "genomes" / "gen-0001.npz"
@@ -235,3 +236,20 @@ def test_the_code_version_is_the_code_that_was_imported(monkeypatch):
     version = grasp.code_version()
     monkeypatch.setattr(grasp.Path, "read_bytes", lambda self: b"edited while running")
     assert grasp.code_version() == version
+
+
+def test_summary_reports_the_best_run_and_the_mean_of_the_finished_ones(tmp_path):
+    def write(seed, success):
+        folder = tmp_path / "4.1" / f"seed-{seed}"
+        folder.mkdir(parents=True)
+        rows = [",".join(grasp.STATS_HEADER)]
+        rows += [f"{g},0,0,0,{x},60" for g, x in enumerate(success)]
+        (folder / "stats.csv").write_text("\n".join(rows) + "\n")
+    write(1, [0, 10, 40, 20])
+    write(2, [0, 30, 20, 20])
+    write(3, [90, 90])                   # unfinished: left out of the mean
+    lines = grasp.summary(tmp_path, "4.1").splitlines()
+    assert lines[0] == ("seed-1: 4 generations in 4 min, best 40% (generation 2), "
+                        "last 4 0-40% (mean 17.5%), mean over all 17.5%")
+    assert lines[-1] == ("mean of the 2 replications with 4 generations: up to 30.0% "
+                         "(generation 2), 20.0% at the last")
