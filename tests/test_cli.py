@@ -72,7 +72,7 @@ def test_replay_plot_snapshots_trajectory(runs):
     assert "trial   0" in proc.stdout and "success" in proc.stdout
     proc = cli("--exp", "4.1", "--plot", "--out", runs)
     assert (runs / "4.1" / "figure-4.png").stat().st_size > 1000
-    assert "seed-1: 2 generations" in proc.stdout and "mean of the 1 replication" in proc.stdout
+    assert "seed-1: 2 generations" in proc.stdout and "mean of the 10 replications" in proc.stdout
     proc = cli("--snapshots", genome)
     assert genome.with_suffix(".snapshots.png").stat().st_size > 1000
     genome43 = runs / "4.3" / "seed-1" / "genomes" / "gen-0001.npz"
