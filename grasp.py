@@ -27,6 +27,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import pybullet
@@ -78,7 +79,8 @@ class Physics:
                                 # 0.98 leaves the 10 Nm shoulder unable to hold the arm over
                                 # the object (18-20 Nm, World.holding_torques); at 0.5 it holds
                                 # most postures there with little to spare, at 0.25 all of
-                                # them, and only at 0.25 did evolution learn to grasp (README).
+                                # them, and only at 0.25 did evolution learn to grasp (in one
+                                # of three §4.1 replications: README).
     motor_gain: float = 10.0    # 1/s, speed = gain * (desired - current). A3: not given.
     friction: float = 0.7       # pair coefficient (§3.1); Bullet multiplies the two bodies'
                                 # coefficients, so each body gets sqrt(0.7).
@@ -503,7 +505,7 @@ class Setup:
     nc: str = "onsets"          # A5: "onsets" counts each new touch of a finger segment once
                                 # (the paper's "number of collisions"); "steps" counts finger
                                 # segments on the object at every step (SPEC's reading), which
-                                # outweighs grasps (README).
+                                # outweighs grasps. Onsets pay for tapping instead (README).
 
     @property
     def experiment(self) -> Experiment:
@@ -805,15 +807,21 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=say) -> f
     return rate
 
 
+class Replication(NamedTuple):
+    name: str                   # its folder, seed-<S>
+    generations: list
+    success: list               # % of the test trials, each generation's best (Figures 4, 7, 10)
+    seconds: float              # the time all its generations took
+
+
 def replications(out_dir: Path, exp: str) -> list:
-    """(folder name, generations, test success of each generation's best, seconds) of every
-    replication of `exp` under `out_dir`."""
+    """Every replication of `exp` under `out_dir` that has finished a generation."""
     curves = []
     for folder in sorted((out_dir / exp).glob("seed-*")):
         rows = read_stats(folder / "stats.csv")
         if rows:
-            curves.append((folder.name, [int(r[0]) for r in rows], [float(r[4]) for r in rows],
-                           sum(float(r[5]) for r in rows)))
+            curves.append(Replication(folder.name, [int(r[0]) for r in rows],
+                                      [float(r[4]) for r in rows], sum(float(r[5]) for r in rows)))
     if not curves:
         raise UsageError(f"no stats.csv under {out_dir / exp}/seed-*/: run "
                          f"`python grasp.py --exp {exp} --out {out_dir}` first")
@@ -823,8 +831,8 @@ def replications(out_dir: Path, exp: str) -> list:
 def furthest(curves) -> list:
     """The success curves of the replications that got furthest: the mean is taken over these,
     since one still running would cut it short."""
-    length = max(len(c[2]) for c in curves)
-    return [c[2] for c in curves if len(c[2]) == length]
+    length = max(len(c.success) for c in curves)
+    return [c.success for c in curves if len(c.success) == length]
 
 
 def summary(out_dir: Path, exp: str) -> str:
@@ -853,8 +861,9 @@ def plot(out_dir: Path, exp: str) -> Path:
     curves = replications(out_dir, exp)
     e = EXPERIMENTS[exp]
     fig, ax = plt.subplots(figsize=(6, 4))
-    best = max(curves, key=lambda c: max(c[2]))
-    ax.plot(best[1], best[2], lw=0.8, color="k", label=f"best replication ({best[0]})")
+    best = max(curves, key=lambda c: max(c.success))
+    ax.plot(best.generations, best.success, lw=0.8, color="k",
+            label=f"best replication ({best.name})")
     done = furthest(curves)
     length = len(done[0])
     label = f"mean of {len(done)} replication{'s' * (len(done) != 1)}"
