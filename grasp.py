@@ -319,10 +319,16 @@ class Outcome:
     height: float               # object centre's y at the end, m
     onsets: int = 0             # times a finger segment began to touch the object (A5 default)
     path: list = field(default_factory=list)   # palm positions per step, if asked for
+    segments: int = 0           # finger segments that touched it at all, 0-3 (--nc segments)
 
     def nc(self, counting: str) -> int:
-        """NC of this trial (§3.2) as `counting` reads it: "onsets" or "steps" (A5)."""
-        return self.onsets if counting == "onsets" else self.touches
+        """NC of this trial (§3.2) as `counting` (one of NC_READINGS) reads it (A5)."""
+        return {"onsets": self.onsets, "steps": self.touches, "segments": self.segments}[counting]
+
+
+# A5: the ways of reading the paper's NC, "the number of collisions between the objects and
+# the fingers during the whole lifetime" (§3.2), that `--nc` offers.
+NC_READINGS = ("onsets", "steps", "segments")
 
 
 def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_at: int,
@@ -330,7 +336,7 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
     """Run one trial of `controller` (sensor list -> 9 outputs in [0, 1]) on `trial`
     (None: no object at all). `sensors` is 6 (§3.1) or 11 (§4.3) contact sensors."""
     world.build(trial)
-    nc, onsets, before, path, eleven = 0, 0, set(), [], sensors == 11
+    nc, onsets, before, ever, path, eleven = 0, 0, set(), set(), [], sensors == 11
     for step in range(steps):
         if step == remove_at:
             world.remove_plane()                                     # §3.2
@@ -348,10 +354,11 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
         nc += len(on_object)
         onsets += len(on_object - before)
         before = on_object
+        ever |= on_object
     _, on_object, _ = world.touches()                                # judged at the end
     height = world.object_height()
     grasped = int(height >= GRASP_HEIGHT and bool(on_object))
-    return Outcome(grasped, nc, height, onsets, path)
+    return Outcome(grasped, nc, height, onsets, path, len(ever))
 
 
 def fitness(grasps: int, touches: int) -> int:
@@ -505,7 +512,8 @@ class Setup:
     nc: str = "onsets"          # A5: "onsets" counts each new touch of a finger segment once
                                 # (the paper's "number of collisions"); "steps" counts finger
                                 # segments on the object at every step (SPEC's reading), which
-                                # outweighs grasps. Onsets pay for tapping instead (README).
+                                # outweighs grasps. Onsets pay for tapping instead (README);
+                                # "segments" counts each finger segment once a trial (0-3).
 
     @property
     def experiment(self) -> Experiment:
@@ -1030,8 +1038,9 @@ def parser() -> argparse.ArgumentParser:
                    "4 trials, 10 test trials, 15 generations, to see evolution work in minutes")
     g.add_argument("--elitism", action="store_true", help="keep each parent unmutated among "
                    "its children (not in the paper)")
-    g.add_argument("--nc", choices=("steps", "onsets"), default=Setup.nc, help="A5, how NC "
-                   "counts touches: each new touch once (default) or per step")
+    g.add_argument("--nc", choices=NC_READINGS, default=Setup.nc, help="A5, how NC counts "
+                   "touches: each new touch once (default), per step, or each finger segment "
+                   "once a trial")
     g.add_argument("--direct-links", action="store_true", help="§4.3 only: add sensor -> motor "
                    "links beside the internal neurons (not in the paper)")
     g = p.add_argument_group("world (assumptions A1, A3; see README)")

@@ -164,6 +164,16 @@ def test_nc_onsets_count_each_new_touch_once():
     assert again.onsets <= again.touches
 
 
+def test_nc_segments_count_each_finger_segment_once_a_trial():
+    """--nc segments: the scripted grasp touches the cube with two of the three finger
+    segments, again and again (9 onsets) and for hundreds of steps, yet scores 2."""
+    out = grasp.run_trial(grasp.World(grasp.SCRIPTED_PHYSICS), grasp.Keyframes(grasp.SCRIPTED_GRASP),
+                          CUBE, 800, 700)
+    assert out.grasped and out.segments == 2 < out.onsets < out.touches
+    assert [out.nc(c) for c in grasp.NC_READINGS] == [out.onsets, out.touches, out.segments]
+    assert grasp.run_trial(WORLD, random_controller(0), None, 50, 40).segments == 0
+
+
 def test_holding_torques_hold_the_arm_still():
     """World.holding_torques against the simulator itself: applied as motor torques they
     keep the arm still (no motor, it falls), in the initial posture and above-left of the
