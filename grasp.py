@@ -142,6 +142,7 @@ class World:
         self.visuals = visuals or gui           # object colours are only needed to look at it
         self.client = BulletClient(pybullet.GUI if gui else pybullet.DIRECT)
         self.robot = self.plane = self.object = None
+        self.object_touched = False
         self.build(None)
         info = [self.client.getJointInfo(self.robot, j) for j in range(len(JOINTS))]
         assert tuple(i[1].decode() for i in info) == JOINTS, "robot.urdf joint order changed"
@@ -213,6 +214,7 @@ class World:
 
     def touches(self, with_points: bool = False):
         """(links of the robot touching anything, finger links touching the object, points).
+        Also sets `object_touched`: whether any part of the robot touches the object.
 
         One getContactPoints call per step. PyBullet reports the body asked for as body A;
         a contact between two parts of the robot names both. `points` (link, world
@@ -220,6 +222,7 @@ class World:
         """
         touching, on_object, points = set(), set(), []
         robot, obj = self.robot, self.object
+        self.object_touched = False                              # by any part of the robot
         for row in self._contacts(bodyA=robot):
             if row[C_DISTANCE] > CONTACT_TOLERANCE:
                 continue
@@ -229,8 +232,10 @@ class World:
                 touching.add(row[C_LINK_B])
                 if with_points:
                     points.append((row[C_LINK_B], row[C_POS_B]))
-            elif other == obj and link in FINGER_LINKS:
-                on_object.add(link)
+            elif other == obj:
+                self.object_touched = True
+                if link in FINGER_LINKS:
+                    on_object.add(link)
             if with_points:
                 points.append((link, row[C_POS_A]))
         return touching, on_object, points
@@ -314,12 +319,19 @@ class World:
 # ----------------------------------------------------------------------------------------
 @dataclass
 class Outcome:
-    grasped: int                # GP of this trial: 1 or 0 (§3.2)
+    grasped: int                # GP of this trial as §3.2 judges it at the end: 1 or 0
     touches: int                # finger segments on the object, summed over steps (--nc steps)
     height: float               # object centre's y at the end, m
     onsets: int = 0             # times a finger segment began to touch the object (A5 default)
     path: list = field(default_factory=list)   # palm positions per step, if asked for
     segments: int = 0           # finger segments that touched it at all, 0-3 (--nc segments)
+    held: bool = False          # the robot touched the object at every step after the plane went
+
+    def gp(self, judging: str) -> int:
+        """GP of this trial (§3.2) as `judging` (one of GP_READINGS) reads it (A7): "end" is
+        the paper's test at the last step; "held" also needs the robot to have touched the
+        object at every step since the plane was removed."""
+        return self.grasped if judging == "end" else int(self.grasped and self.held)
 
     def nc(self, counting: str) -> int:
         """NC of this trial (§3.2) as `counting` (one of NC_READINGS) reads it (A5)."""
@@ -330,6 +342,9 @@ class Outcome:
 # the fingers during the whole lifetime" (§3.2), that `--nc` offers.
 NC_READINGS = ("onsets", "steps", "segments")
 
+# A7: how the paper's "checked whether the object fell down" (§3.2) is judged, for --gp.
+GP_READINGS = ("end", "held")
+
 
 def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_at: int,
               sensors: int = 6, record_path: bool = False) -> Outcome:
@@ -337,11 +352,14 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
     (None: no object at all). `sensors` is 6 (§3.1) or 11 (§4.3) contact sensors."""
     world.build(trial)
     nc, onsets, before, ever, path, eleven = 0, 0, set(), set(), [], sensors == 11
+    held = world.object is not None
     for step in range(steps):
         if step == remove_at:
             world.remove_plane()                                     # §3.2
         angles = world.joint_angles()                                # (1) sense
         touching, on_object, points = world.touches(with_points=eleven)
+        if step > remove_at:                                         # the state after step - 1
+            held = held and world.object_touched
         if eleven:
             contact = world.contact_sensors_11(touching, points)
         else:
@@ -356,9 +374,10 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
         before = on_object
         ever |= on_object
     _, on_object, _ = world.touches()                                # judged at the end
+    held = held and world.object_touched and remove_at < steps
     height = world.object_height()
     grasped = int(height >= GRASP_HEIGHT and bool(on_object))
-    return Outcome(grasped, nc, height, onsets, path, len(ever))
+    return Outcome(grasped, nc, height, onsets, path, len(ever), held)
 
 
 def fitness(grasps: int, touches: int) -> int:
@@ -514,6 +533,10 @@ class Setup:
                                 # segments on the object at every step (SPEC's reading), which
                                 # outweighs grasps. Onsets pay for tapping instead (README);
                                 # "segments" counts each finger segment once a trial (0-3).
+    gp: str = "end"             # A7: "end" judges GP at the last step only (§3.2); "held" also
+                                # needs the robot on the object at every step after the plane
+                                # went: at gravity 0.25 an unheld object falls only 3 cm in
+                                # those 100 steps, so "end" also pays for tossing (README).
 
     @property
     def experiment(self) -> Experiment:
@@ -548,7 +571,7 @@ def evaluate(genome, generation: int, setup: Setup):
     for trial in training_trials(setup, generation):
         net.reset()
         out = run_trial(world, net, trial, setup.steps, setup.remove_at, setup.experiment.sensors)
-        grasps += out.grasped
+        grasps += out.gp(setup.gp)
         touches += out.nc(setup.nc)
     return fitness(grasps, touches), grasps
 
@@ -559,7 +582,7 @@ def test_one(index: int, genome, setup: Setup) -> int:
     net = controller_for(setup, genome)
     out = run_trial(world_for(setup.physics), net, trial, setup.steps, setup.remove_at,
                     setup.experiment.sensors)
-    return out.grasped
+    return out.gp(setup.gp)
 
 
 # ----------------------------------------------------------------------------------------
@@ -629,7 +652,8 @@ def load_genome(path) -> tuple:
 # Settings added after runs were already on disk, with the value every run made before them
 # used. A record without one is read with this value, never with today's default (the
 # default of nc changed after runs without it had been recorded).
-BEFORE_RECORDED = {"nc": "steps", "direct": False, "physics.solver_iterations": 50}
+BEFORE_RECORDED = {"nc": "steps", "direct": False, "physics.solver_iterations": 50,
+                   "gp": "end"}
 
 
 def complete(d: dict) -> dict:
@@ -802,16 +826,19 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=say) -> f
         world.client.configureDebugVisualizer(pybullet.COV_ENABLE_Y_AXIS_UP, 1)
         world.client.resetDebugVisualizerCamera(2.6, 200.0, -25.0, (0.6, 0.4, 0.0))
     net = controller_for(setup, genome)
-    grasps = 0
+    grasps = held = 0
     for k, trial in enumerate(test_trials(setup.exp, max(n, setup.test_trials))[:n]):
         net.reset()
         out = run_trial(world, net, trial, setup.steps, setup.remove_at, setup.experiment.sensors)
-        grasps += out.grasped
+        grasps += out.gp(setup.gp)
+        held += out.grasped and out.held
         log(f"trial {k:3d}  {trial.shape:6s} size {', '.join(f'{s:.3f}' for s in trial.size)}  "
             f"density {trial.density:5.0f}  yaw {trial.yaw_deg:5.1f}  at ({trial.x:.2f}, {trial.z:.2f})"
-            f"  -> {'GRASPED' if out.grasped else 'missed '}  height {out.height:.3f}  NC {out.nc(setup.nc)}")
+            f"  -> {'GRASPED' if out.gp(setup.gp) else 'missed '}  height {out.height:.3f}  "
+            f"NC {out.nc(setup.nc)}  {'held' if out.held else 'not held'} after the plane went")
     rate = 100.0 * grasps / n
-    log(f"success {grasps}/{n} = {rate:.1f}%")
+    log(f"success {grasps}/{n} = {rate:.1f}% (--gp {setup.gp}); grasped at the end and held at "
+        f"every step after the plane went (--gp held): {held}/{n}")
     return rate
 
 
@@ -1041,6 +1068,9 @@ def parser() -> argparse.ArgumentParser:
     g.add_argument("--nc", choices=NC_READINGS, default=Setup.nc, help="A5, how NC counts "
                    "touches: each new touch once (default), per step, or each finger segment "
                    "once a trial")
+    g.add_argument("--gp", choices=GP_READINGS, default=Setup.gp, help="A7, when a trial counts "
+                   "as grasped: the paper's test at the last step (default), or also held by "
+                   "the robot at every step after the plane went")
     g.add_argument("--direct-links", action="store_true", help="§4.3 only: add sensor -> motor "
                    "links beside the internal neurons (not in the paper)")
     g = p.add_argument_group("world (assumptions A1, A3; see README)")
@@ -1095,7 +1125,7 @@ def setups_from(args) -> list:
                   parents=population // 5, trials=scale.get("trials", e.trials),
                   test_trials=scale.get("test_trials", e.test_trials), steps=e.steps,
                   remove_at=e.remove_at, physics=physics, elitism=args.elitism,
-                  direct=args.direct_links, nc=args.nc) for k in range(n)]
+                  direct=args.direct_links, nc=args.nc, gp=args.gp) for k in range(n)]
 
 
 def prepare_folder(folder: Path, fresh: bool):
