@@ -210,16 +210,17 @@ def test_a_second_process_on_the_same_run_is_refused(tmp_path):
 
 
 def test_records_older_than_a_setting_are_read_with_the_value_they_ran_with(tmp_path):
-    """A run recorded before `nc`, `direct` and `solver_iterations` existed counted NC per
-    step, without direct links, with 50 solver iterations: that is how its checkpoint and
-    genomes are read, whatever today's defaults are, so it resumes only under its own
-    settings."""
+    """A run recorded before `nc`, `direct`, `solver_iterations` and `gp` existed counted NC
+    per step, without direct links, with 50 solver iterations, judging GP at the end: that is
+    how its checkpoint and genomes are read, whatever today's defaults are, so it resumes only
+    under its own settings."""
     old = grasp.setup_dict(grasp.Setup(exp="4.1", seed=1, generations=3, population=5,
                                        parents=1, trials=2, test_trials=2, steps=800,
                                        remove_at=700))
-    del old["nc"], old["direct"], old["physics"]["solver_iterations"]
+    del old["nc"], old["direct"], old["physics"]["solver_iterations"], old["gp"]
     setup = grasp.setup_from_dict(old)
-    assert (setup.nc, setup.direct, setup.physics.solver_iterations) == ("steps", False, 50)
+    assert (setup.nc, setup.direct, setup.physics.solver_iterations, setup.gp) == \
+        ("steps", False, 50, "end")
     folder = tmp_path / "4.1" / "seed-1"
     folder.mkdir(parents=True)
     np.savez(folder / "checkpoint.npz", generation=1, setup=json.dumps(old),
@@ -229,6 +230,8 @@ def test_records_older_than_a_setting_are_read_with_the_value_they_ran_with(tmp_
         grasp.read_checkpoint(folder, dataclasses.replace(setup, nc="onsets"))
     with pytest.raises(grasp.UsageError, match="direct: checkpoint False, command True"):
         grasp.read_checkpoint(folder, dataclasses.replace(setup, direct=True))
+    with pytest.raises(grasp.UsageError, match="gp: checkpoint 'end', command 'held'"):
+        grasp.read_checkpoint(folder, dataclasses.replace(setup, gp="held"))
 
 
 def test_the_code_version_is_the_code_that_was_imported(monkeypatch):

@@ -164,6 +164,18 @@ def test_nc_onsets_count_each_new_touch_once():
     assert again.onsets <= again.touches
 
 
+def test_gp_held_needs_the_robot_on_the_object_after_the_plane_went():
+    """--gp held (A7): the scripted grasp holds the cube at every step after the plane went;
+    a cube left alone is never held; "end" is the paper's test and "held" adds to it."""
+    out = grasp.run_trial(grasp.World(grasp.SCRIPTED_PHYSICS), grasp.Keyframes(grasp.SCRIPTED_GRASP),
+                          CUBE, 800, 700)
+    assert out.held and out.gp("end") == out.gp("held") == 1
+    alone = grasp.run_trial(WORLD, random_controller(0), CUBE, 120, 100)
+    assert alone.touches == 0 and not alone.held and alone.gp("held") == 0
+    tossed = grasp.Outcome(grasped=1, touches=50, height=0.4, held=False)
+    assert (tossed.gp("end"), tossed.gp("held")) == (1, 0)
+
+
 def test_nc_segments_count_each_finger_segment_once_a_trial():
     """--nc segments: the scripted grasp touches the cube with two of the three finger
     segments, again and again (9 onsets) and for hundreds of steps, yet scores 2."""
