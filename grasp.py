@@ -79,8 +79,8 @@ class Physics:
                                 # 0.98 leaves the 10 Nm shoulder unable to hold the arm over
                                 # the object (18-20 Nm, World.holding_torques); at 0.5 it holds
                                 # most postures there with little to spare, at 0.25 all of
-                                # them, and only at 0.25 did evolution learn to grasp (in one
-                                # of three §4.1 replications: README).
+                                # them, and only at 0.25 did evolution learn to grasp (README;
+                                # so slowly do objects fall here that GP needs A7's held test).
     motor_gain: float = 10.0    # 1/s, speed = gain * (desired - current). A3: not given.
     friction: float = 0.7       # pair coefficient (§3.1); Bullet multiplies the two bodies'
                                 # coefficients, so each body gets sqrt(0.7).
@@ -533,7 +533,7 @@ class Setup:
                                 # segments on the object at every step (SPEC's reading), which
                                 # outweighs grasps. Onsets pay for tapping instead (README);
                                 # "segments" counts each finger segment once a trial (0-3).
-    gp: str = "end"             # A7: "end" judges GP at the last step only (§3.2); "held" also
+    gp: str = "held"            # A7: "end" judges GP at the last step only (§3.2); "held" also
                                 # needs the robot on the object at every step after the plane
                                 # went: at gravity 0.25 an unheld object falls only 3 cm in
                                 # those 100 steps, so "end" also pays for tossing (README).
@@ -1069,8 +1069,8 @@ def parser() -> argparse.ArgumentParser:
                    "touches: each new touch once (default), per step, or each finger segment "
                    "once a trial")
     g.add_argument("--gp", choices=GP_READINGS, default=Setup.gp, help="A7, when a trial counts "
-                   "as grasped: the paper's test at the last step (default), or also held by "
-                   "the robot at every step after the plane went")
+                   "as grasped: the paper's test at the last step and held by the robot at every "
+                   "step after the plane went (default), or the paper's test alone")
     g.add_argument("--direct-links", action="store_true", help="§4.3 only: add sensor -> motor "
                    "links beside the internal neurons (not in the paper)")
     g = p.add_argument_group("world (assumptions A1, A3; see README)")
