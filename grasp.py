@@ -331,7 +331,7 @@ class Outcome:
         """GP of this trial (§3.2) as `judging` (one of GP_READINGS) reads it (A7): "end" is
         the paper's test at the last step; "held" also needs the robot to have touched the
         object at every step since the plane was removed."""
-        return self.grasped if judging == "end" else int(self.grasped and self.held)
+        return {"end": self.grasped, "held": int(self.grasped and self.held)}[judging]
 
     def nc(self, counting: str) -> int:
         """NC of this trial (§3.2) as `counting` (one of NC_READINGS) reads it (A5)."""
