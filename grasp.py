@@ -370,9 +370,10 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
         if record_path:
             path.append(world.client.getLinkState(world.robot, PALM)[4])
         nc += len(on_object)
-        onsets += len(on_object - before)
+        began = on_object - before
+        onsets += len(began)
+        ever |= began                       # a segment enters `ever` only when it begins to touch
         before = on_object
-        ever |= on_object
     _, on_object, _ = world.touches()                                # judged at the end
     held = held and world.object_touched and remove_at < steps
     height = world.object_height()
@@ -535,8 +536,9 @@ class Setup:
                                 # "segments" counts each finger segment once a trial (0-3).
     gp: str = "held"            # A7: "end" judges GP at the last step only (§3.2); "held" also
                                 # needs the robot on the object at every step after the plane
-                                # went: at gravity 0.25 an unheld object falls only 3 cm in
-                                # those 100 steps, so "end" also pays for tossing (README).
+                                # went: at gravity 0.25 (A1) an unheld object falls only
+                                # 0.5 g t^2 = 3 cm in those 100 steps of 5 ms (§3.2, §4.1), so
+                                # "end" also pays for tossing (README).
 
     @property
     def experiment(self) -> Experiment:
@@ -831,7 +833,7 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=say) -> f
         net.reset()
         out = run_trial(world, net, trial, setup.steps, setup.remove_at, setup.experiment.sensors)
         grasps += out.gp(setup.gp)
-        held += out.grasped and out.held
+        held += out.gp("held")
         log(f"trial {k:3d}  {trial.shape:6s} size {', '.join(f'{s:.3f}' for s in trial.size)}  "
             f"density {trial.density:5.0f}  yaw {trial.yaw_deg:5.1f}  at ({trial.x:.2f}, {trial.z:.2f})"
             f"  -> {'GRASPED' if out.gp(setup.gp) else 'missed '}  height {out.height:.3f}  "

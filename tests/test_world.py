@@ -1,4 +1,5 @@
 """The world of §3.1-§3.2: joint limits, sensors, motors, the trial, determinism."""
+import functools
 import math
 
 import numpy as np
@@ -158,9 +159,15 @@ def test_objects_rest_on_the_plane_with_the_papers_sizes():
         WORLD.build(grasp.Trial("cone", (0.1,), 100, 0))
 
 
+@functools.cache
+def scripted_cube() -> grasp.Outcome:
+    """The scripted grasp of CUBE at SCRIPTED_PHYSICS, run once for the tests that read it."""
+    return grasp.run_trial(grasp.World(grasp.SCRIPTED_PHYSICS), grasp.Keyframes(grasp.SCRIPTED_GRASP),
+                           CUBE, 800, 700)
+
+
 def test_nc_onsets_count_each_new_touch_once():
-    out = grasp.run_trial(grasp.World(grasp.SCRIPTED_PHYSICS), grasp.Keyframes(grasp.SCRIPTED_GRASP),
-                          CUBE, 800, 700)
+    out = scripted_cube()
     assert out.grasped and 1 <= out.onsets <= 3 * 20 and out.onsets < out.touches / 10   # held for many steps
     ctl = random_controller(2)
     again = grasp.run_trial(WORLD, ctl, CUBE, 300, 250)
@@ -170,8 +177,7 @@ def test_nc_onsets_count_each_new_touch_once():
 def test_gp_held_needs_the_robot_on_the_object_after_the_plane_went():
     """--gp held (A7): the scripted grasp holds the cube at every step after the plane went;
     a cube left alone is never held; "end" is the paper's test and "held" adds to it."""
-    out = grasp.run_trial(grasp.World(grasp.SCRIPTED_PHYSICS), grasp.Keyframes(grasp.SCRIPTED_GRASP),
-                          CUBE, 800, 700)
+    out = scripted_cube()
     assert out.held and out.gp("end") == out.gp("held") == 1
     alone = grasp.run_trial(WORLD, random_controller(0), CUBE, 120, 100)
     assert alone.touches == 0 and not alone.held and alone.gp("held") == 0
@@ -182,8 +188,7 @@ def test_gp_held_needs_the_robot_on_the_object_after_the_plane_went():
 def test_nc_segments_count_each_finger_segment_once_a_trial():
     """--nc segments: the scripted grasp touches the cube with two of the three finger
     segments, again and again (9 onsets) and for hundreds of steps, yet scores 2."""
-    out = grasp.run_trial(grasp.World(grasp.SCRIPTED_PHYSICS), grasp.Keyframes(grasp.SCRIPTED_GRASP),
-                          CUBE, 800, 700)
+    out = scripted_cube()
     assert out.grasped and out.segments == 2 < out.onsets < out.touches
     assert [out.nc(c) for c in grasp.NC_READINGS] == [out.onsets, out.touches, out.segments]
     assert grasp.run_trial(WORLD, random_controller(0), None, 50, 40).segments == 0
