@@ -286,6 +286,16 @@ class World:
             return float("nan")
         return self.client.getBasePositionAndOrientation(self.object)[0][1]
 
+    def object_yaw(self) -> float:
+        """The object's yaw about Y, deg in [0, 180): the direction of its local Z axis (a
+        §4.2 bar's long side) seen from above, as Trial.yaw_deg sets it at the start."""
+        if self.object is None:
+            return float("nan")
+        rotation = self.client.getMatrixFromQuaternion(
+            self.client.getBasePositionAndOrientation(self.object)[1])
+        axis_x, axis_z = rotation[2], rotation[8]      # the third column: local Z in the world
+        return half_turn(math.degrees(math.atan2(axis_x, axis_z)))
+
     def holding_torques(self, angles) -> list:
         """Torque (Nm) each motor must give to hold the arm still at `angles` (rad) under
         this world's gravity, alone (no contacts, no object): the slope of the arm's
@@ -326,6 +336,7 @@ class Outcome:
     path: list = field(default_factory=list)   # palm positions per step, if asked for
     segments: int = 0           # finger segments that touched it at all, 0-3 (--nc segments)
     held: bool = False          # the robot touched the object at every step after the plane went
+    yaw: float = float("nan")   # object's yaw at the end, deg in [0, 180) (World.object_yaw)
 
     def gp(self, judging: str) -> int:
         """GP of this trial (§3.2) as `judging` (one of GP_READINGS) reads it (A7): "end" is
@@ -378,7 +389,7 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
     held = held and world.object_touched and remove_at < steps
     height = world.object_height()
     grasped = int(height >= GRASP_HEIGHT and bool(on_object))
-    return Outcome(grasped, nc, height, onsets, path, len(ever), held)
+    return Outcome(grasped, nc, height, onsets, path, len(ever), held, world.object_yaw())
 
 
 def fitness(grasps: int, touches: int) -> int:
@@ -829,19 +840,44 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=say) -> f
         world.client.resetDebugVisualizerCamera(2.6, 200.0, -25.0, (0.6, 0.4, 0.0))
     net = controller_for(setup, genome)
     grasps = held = 0
+    turned = []                         # (yaw at the start, at the end) of each grasped bar
     for k, trial in enumerate(test_trials(setup.exp, max(n, setup.test_trials))[:n]):
         net.reset()
         out = run_trial(world, net, trial, setup.steps, setup.remove_at, setup.experiment.sensors)
         grasps += out.gp(setup.gp)
         held += out.gp("held")
+        end_yaw = f" -> {out.yaw:5.1f}" if trial.shape == "bar" else ""
         log(f"trial {k:3d}  {trial.shape:6s} size {', '.join(f'{s:.3f}' for s in trial.size)}  "
-            f"density {trial.density:5.0f}  yaw {trial.yaw_deg:5.1f}  at ({trial.x:.2f}, {trial.z:.2f})"
-            f"  -> {'GRASPED' if out.gp(setup.gp) else 'missed '}  height {out.height:.3f}  "
-            f"NC {out.nc(setup.nc)}  {'held' if out.held else 'not held'} after the plane went")
+            f"density {trial.density:5.0f}  yaw {trial.yaw_deg:5.1f}{end_yaw}  at ({trial.x:.2f}, "
+            f"{trial.z:.2f})  -> {'GRASPED' if out.gp(setup.gp) else 'missed '}  height "
+            f"{out.height:.3f}  NC {out.nc(setup.nc)}  {'held' if out.held else 'not held'} "
+            f"after the plane went")
+        if trial.shape == "bar" and out.gp(setup.gp):
+            turned.append((trial.yaw_deg, out.yaw))
     rate = 100.0 * grasps / n
     log(f"success {grasps}/{n} = {rate:.1f}% (--gp {setup.gp}); grasped at the end and held at "
         f"every step after the plane went (--gp held): {held}/{n}")
+    if turned:                          # §4.2: are bars turned to a preferred orientation?
+        (mean0, r0), (mean1, r1) = (axial_mean(list(yaws)) for yaws in zip(*turned))
+        log(f"the {len(turned)} grasped bars' yaw (deg): at the start mean {mean0:.0f}, "
+            f"concentration {r0:.2f}; at the end mean {mean1:.0f}, concentration {r1:.2f} "
+            f"(0: any orientation, 1: all alike)")
     return rate
+
+
+def axial_mean(yaws_deg) -> tuple:
+    """(mean, concentration) of orientations that repeat every 180 deg, such as a bar's yaw:
+    the mean of the doubled angles as unit vectors, halved back; the concentration is that
+    mean vector's length, 0 for orientations spread evenly, 1 for all the same."""
+    doubled = np.radians(2.0 * np.asarray(yaws_deg, dtype=float))
+    c, s = np.cos(doubled).mean(), np.sin(doubled).mean()
+    return half_turn(float(np.degrees(np.arctan2(s, c)) / 2.0)), float(np.hypot(c, s))
+
+
+def half_turn(deg: float) -> float:
+    """`deg` as an orientation in [0, 180) (a tiny negative angle % 180 gives 180.0)."""
+    deg %= 180.0
+    return 0.0 if deg >= 180.0 else deg
 
 
 class Replication(NamedTuple):

@@ -3,6 +3,7 @@ import csv
 import dataclasses
 import json
 import multiprocessing
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -70,6 +71,8 @@ def test_replay_plot_snapshots_trajectory(runs):
     genome = runs / "4.1" / "seed-1" / "genomes" / "gen-0001.npz"
     proc = cli("--replay", genome)
     assert "trial   0" in proc.stdout and "success" in proc.stdout
+    bars = cli("--replay", runs / "4.2" / "seed-1" / "genomes" / "gen-0001.npz").stdout
+    assert re.search(r"trial   0  bar .* yaw +[\d.]+ -> +[\d.]+  at", bars)   # §4.2: turned?
     proc = cli("--exp", "4.1", "--plot", "--out", runs)
     assert (runs / "4.1" / "figure-4.png").stat().st_size > 1000
     assert "seed-1: 2 generations" in proc.stdout and "mean of the 10 replications" in proc.stdout

@@ -159,6 +159,24 @@ def test_objects_rest_on_the_plane_with_the_papers_sizes():
         WORLD.build(grasp.Trial("cone", (0.1,), 100, 0))
 
 
+@settings(max_examples=20, deadline=None)
+@given(st.floats(-360.0, 360.0))
+def test_object_yaw_reads_back_the_bars_yaw_at_the_start(yaw):
+    WORLD.build(grasp.Trial("bar", (0.15, 0.15, 0.5), 150, yaw))
+    read = WORLD.object_yaw()
+    assert 0.0 <= read < 180.0
+    difference = (read - yaw) % 180.0                  # a bar at yaw and at yaw + 180 is the same
+    assert min(difference, 180.0 - difference) == pytest.approx(0.0, abs=1e-6)
+
+
+def test_axial_mean_treats_orientations_180_deg_apart_as_one():
+    assert grasp.axial_mean([30.0, 30.0, 210.0]) == pytest.approx((30.0, 1.0))
+    mean, r = grasp.axial_mean([10.0, 170.0])          # 20 deg apart across 0, not 160
+    assert min(mean, 180.0 - mean) == pytest.approx(0.0, abs=1e-9)
+    assert r == pytest.approx(math.cos(math.radians(20.0)))
+    assert grasp.axial_mean([0.0, 45.0, 90.0, 135.0])[1] == pytest.approx(0.0, abs=1e-12)
+
+
 @functools.cache
 def scripted_cube() -> grasp.Outcome:
     """The scripted grasp of CUBE at SCRIPTED_PHYSICS, run once for the tests that read it."""
