@@ -288,7 +288,8 @@ class World:
 
     def object_yaw(self) -> float:
         """The object's yaw about Y, deg in [0, 180): the direction of its local Z axis (a
-        §4.2 bar's long side) seen from above, as Trial.yaw_deg sets it at the start."""
+        §4.2 bar's long side) seen from above, as Trial.yaw_deg sets it at the start (of a
+        bar held up on end, this says little: its long side then points almost along Y)."""
         if self.object is None:
             return float("nan")
         rotation = self.client.getMatrixFromQuaternion(
