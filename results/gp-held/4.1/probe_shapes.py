@@ -5,6 +5,7 @@ denser; and, to compare, test spheres 50-69 as they are. median_segment_steps: t
 finger segments on the object summed over the 800 steps (Outcome.touches), the median
 over the trials. Run from the repository root: python results/gp-held/4.1/probe_shapes.py"""
 import csv
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -22,7 +23,8 @@ def outcomes(trials):
     outs = []
     for trial in trials:
         net.reset()
-        outs.append(grasp.run_trial(world, net, trial, setup.steps, setup.remove_at, 6))
+        outs.append(grasp.run_trial(world, net, trial, setup.steps, setup.remove_at,
+                                        setup.experiment.sensors))
     return outs
 
 
@@ -30,13 +32,14 @@ rng = np.random.default_rng(0)
 cases = []
 for shape, size in (("cube", 0.20), ("cube", 0.24), ("cube", 0.28), ("sphere", 0.075),
                     ("sphere", 0.09)):             # §4.1: cubes 0.15-0.20 side, spheres 0.10-0.15 radius
-    trials = [grasp.Trial(shape, (size,), rng.uniform(100, 500), rng.uniform(0, 90)) for _ in range(12)]
+    trials = [grasp.Trial(shape, (size,), rng.uniform(100, 500), rng.uniform(0, 90))   # §4.1's
+              for _ in range(12)]                                                        # densities, yaws
     cases.append((f"{shape} {size}", "1", trials))
-test_cubes = grasp.test_trials("4.1", 100)[:20]
+tests = grasp.test_trials("4.1", setup.test_trials)     # 50 cubes, then 50 spheres
 for factor in (1, 4, 16):
     cases.append(("test cubes 0-19", str(factor),
-                  [grasp.Trial(t.shape, t.size, t.density * factor, t.yaw_deg) for t in test_cubes]))
-cases.append(("test spheres 50-69", "1", list(grasp.test_trials("4.1", 100)[50:70])))
+                  [dataclasses.replace(t, density=t.density * factor) for t in tests[:20]]))
+cases.append(("test spheres 50-69", "1", list(tests[50:70])))
 rows = []
 for name, factor, trials in cases:
     outs = outcomes(trials)
