@@ -886,6 +886,20 @@ class Replication(NamedTuple):
     generations: list
     success: list               # % of the test trials, each generation's best (Figures 4, 7, 10)
     seconds: float              # the time all its generations took
+    planned: int                # the generations it was started for (config.json)
+
+
+def planned_generations(folder: Path, done: int) -> int:
+    """The generations a replication was started for, from its config.json (`done`, the ones
+    it has, where there is none), so that an unfinished run is shown as unfinished."""
+    path = folder / "config.json"
+    if not path.exists():
+        return done
+    try:
+        return int(json.loads(path.read_text())["generations"])
+    except (ValueError, KeyError, TypeError) as e:
+        raise UsageError(f"{path}: not a replication's config.json ({e!r}); it should be the "
+                         f"JSON a run writes, with \"generations\": N") from None
 
 
 def replications(out_dir: Path, exp: str) -> list:
@@ -895,7 +909,8 @@ def replications(out_dir: Path, exp: str) -> list:
         rows = read_stats(folder / "stats.csv")
         if rows:
             curves.append(Replication(folder.name, [int(r[0]) for r in rows],
-                                      [float(r[4]) for r in rows], sum(float(r[5]) for r in rows)))
+                                      [float(r[4]) for r in rows], sum(float(r[5]) for r in rows),
+                                      planned_generations(folder, len(rows))))
     if not curves:
         raise UsageError(f"no stats.csv under {out_dir / exp}/seed-*/: run "
                          f"`python grasp.py --exp {exp} --out {out_dir}` first")
@@ -914,9 +929,10 @@ def summary(out_dir: Path, exp: str) -> str:
     mean over replications), for the README's table, one line per replication."""
     curves = replications(out_dir, exp)
     lines = []
-    for name, gens, success, seconds in curves:
+    for name, gens, success, seconds, planned in curves:
         last = success[-10:]
-        lines.append(f"{name}: {len(gens)} generations in {seconds / 60:.0f} min, best "
+        of = f" of {planned}" if planned > len(gens) else ""
+        lines.append(f"{name}: {len(gens)}{of} generations in {seconds / 60:.0f} min, best "
                      f"{max(success):.0f}% (generation {gens[int(np.argmax(success))]}), last "
                      f"{len(last)} {min(last):.0f}-{max(last):.0f}% (mean {np.mean(last):.1f}%), "
                      f"mean over all {np.mean(success):.1f}%")
@@ -932,6 +948,7 @@ def plot(out_dir: Path, exp: str) -> Path:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
     curves = replications(out_dir, exp)
     e = EXPERIMENTS[exp]
     fig, ax = plt.subplots(figsize=(6, 4))
@@ -944,8 +961,13 @@ def plot(out_dir: Path, exp: str) -> Path:
     if len(done) < len(curves):
         label += f" ({len(curves) - len(done)} unfinished left out)"
     ax.plot(range(length), np.mean(done, axis=0), lw=2.5, color="k", label=label)
+    planned = max(c.planned for c in curves)
+    title = f"Figure {e.figure} (§{exp}): each generation's best on the test trials"
+    if length < planned:                # the axis runs to the end, so a partial run looks it
+        title += f"\n(unfinished: {length} of {planned} generations so far)"
     ax.set(xlabel="generations", ylabel="% success", ylim=(0, 100),
-           title=f"Figure {e.figure} (§{exp}): each generation's best on the test trials")
+           xlim=(0, max(planned, length) - 1), title=title)
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.legend(loc="best")
     path = out_dir / exp / f"figure-{e.figure}.png"
     fig.tight_layout()

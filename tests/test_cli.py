@@ -259,3 +259,16 @@ def test_summary_reports_the_best_run_and_the_mean_of_the_finished_ones(tmp_path
                         "last 4 0-40% (mean 17.5%), mean over all 17.5%")
     assert lines[-1] == ("mean of the 2 replications with 4 generations: up to 30.0% "
                          "(generation 2), 20.0% at the last")
+
+
+def test_an_unfinished_replication_says_how_far_it_got(tmp_path):
+    folder = tmp_path / "4.2" / "seed-1"
+    folder.mkdir(parents=True)
+    rows = [",".join(grasp.STATS_HEADER)] + [f"{g},0,0,0,0.0,60" for g in range(3)]
+    (folder / "stats.csv").write_text("\n".join(rows) + "\n")
+    (folder / "config.json").write_text(json.dumps({"exp": "4.2", "generations": 100}))
+    assert grasp.summary(tmp_path, "4.2").startswith("seed-1: 3 of 100 generations in 3 min")
+    assert grasp.plot(tmp_path, "4.2").stat().st_size > 1000
+    (folder / "config.json").write_text("{not json")
+    with pytest.raises(grasp.UsageError, match="config.json.*generations"):
+        grasp.summary(tmp_path, "4.2")
