@@ -573,6 +573,18 @@ def world_for(physics: Physics) -> World:
     return World(physics)
 
 
+def starts_inside(physics: Physics, exp: str) -> list:
+    """Indices of `exp`'s 100 test trials whose object the arm, in its initial posture,
+    overlaps (A2: a base twist other than the default may put the hand inside objects)."""
+    world = world_for(physics)
+    inside = []
+    for k, trial in enumerate(test_trials(exp, 100)):
+        world.build(trial)
+        if world.client.getClosestPoints(world.robot, world.object, 0.0):
+            inside.append(k)
+    return inside
+
+
 def controller_for(setup: Setup, genome):
     arch = setup.architecture
     return network.Network(arch, ga.decode(genome, arch.ranges()))
@@ -1098,6 +1110,20 @@ def positive(text: str) -> int:
     return value
 
 
+def at_least(low: float, inclusive: bool = True):
+    """An argparse type: a number >= low (> low if not inclusive), refused clearly otherwise."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not math.isfinite(value) or value < low or (value == low and not inclusive):
+            raise argparse.ArgumentTypeError(
+                f"expected a number {'at least' if inclusive else 'above'} {low:g}, got {text}")
+        return value
+    return parse
+
+
 def parser() -> argparse.ArgumentParser:
     table = "\n".join(f"  {k}: {e.title}; {e.trials} trials x {e.steps} steps (plane removed "
                       f"after {e.remove_at}), {e.generations} generations, {e.sensors} contact "
@@ -1134,11 +1160,19 @@ def parser() -> argparse.ArgumentParser:
                    "step after the plane went (default), or the paper's test alone")
     g.add_argument("--direct-links", action="store_true", help="§4.3 only: add sensor -> motor "
                    "links beside the internal neurons (not in the paper)")
-    g = p.add_argument_group("world (assumptions A1, A3; see README)")
-    g.add_argument("--gravity", type=float, default=Physics.gravity,
+    g = p.add_argument_group("world (assumptions A1-A3 and §3.1's friction; see README)")
+    g.add_argument("--gravity", type=at_least(0.0), default=Physics.gravity,
                    help=f"m/s^2 (default {Physics.gravity})")
-    g.add_argument("--motor-gain", type=float, default=Physics.motor_gain,
+    g.add_argument("--motor-gain", type=at_least(0.0, inclusive=False),
+                   default=Physics.motor_gain,
                    help=f"1/s, speed = gain x angle error (default {Physics.motor_gain})")
+    g.add_argument("--friction", type=at_least(0.0), default=Physics.friction,
+                   help=f"friction coefficient of every pair of bodies (default "
+                        f"{Physics.friction}, §3.1)")
+    g.add_argument("--base-twist", type=float, default=Physics.base_twist,
+                   help=f"deg, the arm's base turned about its axis, which decides where the "
+                        f"hand starts (default {Physics.base_twist}); values that put the hand "
+                        f"inside an object at the start are refused")
     g.add_argument("--solver-iterations", type=positive, default=Physics.solver_iterations,
                    help=f"PyBullet's constraint solver iterations (default "
                         f"{Physics.solver_iterations}); fewer are faster but change the physics")
@@ -1179,8 +1213,15 @@ def setups_from(args) -> list:
         raise UsageError(f"--population {population}: use a multiple of 5 (the best fifth "
                          f"reproduce with 5 copies each, §3.2)")
     n = args.replications or (1 if args.quick else e.replications)
-    physics = Physics(gravity=args.gravity, motor_gain=args.motor_gain,
-                      solver_iterations=args.solver_iterations)
+    physics = Physics(gravity=args.gravity, motor_gain=args.motor_gain, friction=args.friction,
+                      base_twist=args.base_twist, solver_iterations=args.solver_iterations)
+    if physics.base_twist != Physics.base_twist:     # the default is tested (test_scripted.py)
+        inside = starts_inside(physics, args.exp)
+        if inside:
+            raise UsageError(f"--base-twist {args.base_twist:g} puts the hand inside the object "
+                             f"at the start in {len(inside)} of §{args.exp}'s 100 test trials "
+                             f"(the first: trial {inside[0]}); the default "
+                             f"{Physics.base_twist:g} leaves every object clear")
     return [Setup(exp=args.exp, seed=args.seed + k,
                   generations=scale.get("generations", e.generations), population=population,
                   parents=population // 5, trials=scale.get("trials", e.trials),

@@ -160,11 +160,26 @@ def test_bad_genome_files_are_refused(runs, tmp_path):
     (["--exp", "4.1", "--population", "-5"], "expected a number of at least 1, got -5"),
     (["--exp", "4.1", "--trials", "two"], "expected a whole number, got 'two'"),
     (["--exp", "4.1", "--population", "12"], "use a multiple of 5"),
+    (["--exp", "4.1", "--friction", "-1"], "--friction: expected a number at least 0, got -1"),
+    (["--exp", "4.1", "--motor-gain", "0"], "--motor-gain: expected a number above 0, got 0"),
+    (["--exp", "4.1", "--gravity", "heavy"], "--gravity: expected a number, got 'heavy'"),
+    (["--exp", "4.1", "--gravity", "nan"], "--gravity: expected a number at least 0, got nan"),
+    (["--exp", "4.3", "--base-twist", "210"], "--base-twist 210 puts the hand inside the object "
+                                              "at the start in 18 of §4.3's 100 test trials"),
     ([], "say which experiment"),
 ])
 def test_bad_arguments_get_clear_messages(args, message):
     proc = cli(*args, ok=False)
     assert proc.returncode == 2 and message in proc.stderr
+
+
+def test_world_flags_reach_the_physics_of_every_replication():
+    args = grasp.parser().parse_args(["--exp", "4.1", "--replications", "2", "--friction", "1.0",
+                                      "--base-twist", "200", "--motor-gain", "5",
+                                      "--gravity", "0.5"])
+    physics = grasp.Physics(gravity=0.5, motor_gain=5.0, friction=1.0, base_twist=200.0)
+    assert [s.physics for s in grasp.setups_from(args)] == [physics, physics]
+    assert grasp.starts_inside(physics, "4.1") == []      # 200 deg leaves §4.1's objects clear
 
 
 def test_an_unwritable_output_folder_is_refused(tmp_path):

@@ -248,3 +248,16 @@ def test_spec_gravity_overloads_the_shoulder_near_the_object():
     ours = abs(grasp.World().holding_torques(pose)[shoulder])
     assert spec > 1.7 * grasp.MAX_TORQUE
     assert ours < grasp.MAX_TORQUE
+
+
+
+@pytest.mark.parametrize("friction", [0.7, 1.0])
+def test_every_pair_of_bodies_has_the_physics_friction(friction):
+    """§3.1's friction is of a pair; Bullet multiplies the two bodies' coefficients, so
+    each body (the object, the plane, every link of the robot) gets its square root."""
+    world = grasp.World(grasp.Physics(friction=friction))
+    world.build(CUBE)
+    bodies = [(world.object, -1), (world.plane, -1)]
+    bodies += [(world.robot, link) for link in range(-1, len(grasp.JOINTS))]
+    for body, link in bodies:
+        assert world.client.getDynamicsInfo(body, link)[1] ** 2 == pytest.approx(friction)
