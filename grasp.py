@@ -57,6 +57,7 @@ GRASP_HEIGHT = 0.25                     # m, object centre y >= 25 cm counts as 
 
 # Links that carry contact sensors (PyBullet link index = index of the joint above it).
 CYLINDER1, CYLINDER2, PALM, FINGER1, PHALANX, FINGER2 = 1, 3, 5, 6, 7, 8
+WRIST = 4                               # the box below the palm (box3), turned by R_Joint3
 FINGER_LINKS = (FINGER1, PHALANX, FINGER2)        # the fingers' segments (§3.2 GP, NC)
 CONTACT_LINKS_6 = (CYLINDER1, CYLINDER2, PALM, FINGER1, PHALANX, FINGER2)  # §3.1
 FINGER_LENGTH = 0.20                    # m, along each segment's local +Y (§3.1)
@@ -85,6 +86,10 @@ class Physics:
     friction: float = 0.7       # pair coefficient (§3.1); Bullet multiplies the two bodies'
                                 # coefficients, so each body gets sqrt(0.7).
     self_collision: bool = True  # robot parts collide with each other (§4.3)
+    wrist_collision: bool = True  # the fingers collide with the wrist's box too. Our reading
+                                # of Figure 1 puts E_Joint3 on that box's top face, so a wrist
+                                # bent past 45-73 deg (the more, the more open the hand) drives
+                                # the second finger into the box; False lets them pass (README)
     solver_iterations: int = 50  # PyBullet's default. Fewer run faster but change behaviour
                                 # (README, Speed): an option, not a default.
     base_twist: float = 195.0   # deg about BASE_AXIS. A2: not in the text (Figure 3 is lost).
@@ -167,6 +172,9 @@ class World:
         flags = pybullet.URDF_USE_SELF_COLLISION if ph.self_collision else 0
         self.robot = c.loadURDF(str(URDF), BASE_POSITION, base_orientation(ph.base_twist),
                                 useFixedBase=True, flags=flags)
+        if not ph.wrist_collision:
+            for finger in FINGER_LINKS:
+                c.setCollisionFilterPair(self.robot, self.robot, WRIST, finger, 0)
         plane_shape = c.createCollisionShape(pybullet.GEOM_PLANE, planeNormal=(0, 1, 0))
         plane_look = c.createVisualShape(pybullet.GEOM_BOX, halfExtents=(4.0, 0.001, 4.0),
                                          rgbaColor=(0.85, 0.85, 0.8, 1)) if self.visuals else -1
@@ -679,7 +687,7 @@ def load_genome(path) -> tuple:
 # used. A record without one is read with this value, never with today's default (the
 # default of nc changed after runs without it had been recorded).
 BEFORE_RECORDED = {"nc": "steps", "direct": False, "physics.solver_iterations": 50,
-                   "gp": "end"}
+                   "gp": "end", "physics.wrist_collision": True}
 
 
 def complete(d: dict) -> dict:
@@ -1173,6 +1181,9 @@ def parser() -> argparse.ArgumentParser:
                    help=f"deg, the arm's base turned about its axis, which decides where the "
                         f"hand starts (default {Physics.base_twist}); values that put the hand "
                         f"inside an object at the start are refused")
+    g.add_argument("--no-wrist-collision", dest="wrist_collision", action="store_false",
+                   help="let the fingers pass through the wrist's box, which a bent wrist "
+                        "drives the second finger into (hand geometry; see README)")
     g.add_argument("--solver-iterations", type=positive, default=Physics.solver_iterations,
                    help=f"PyBullet's constraint solver iterations (default "
                         f"{Physics.solver_iterations}); fewer are faster but change the physics")
@@ -1214,7 +1225,8 @@ def setups_from(args) -> list:
                          f"reproduce with 5 copies each, §3.2)")
     n = args.replications or (1 if args.quick else e.replications)
     physics = Physics(gravity=args.gravity, motor_gain=args.motor_gain, friction=args.friction,
-                      base_twist=args.base_twist, solver_iterations=args.solver_iterations)
+                      base_twist=args.base_twist, wrist_collision=args.wrist_collision,
+                      solver_iterations=args.solver_iterations)
     if physics.base_twist != Physics.base_twist:     # the default is tested (test_scripted.py)
         inside = starts_inside(physics, args.exp)
         if inside:

@@ -176,8 +176,9 @@ def test_bad_arguments_get_clear_messages(args, message):
 def test_world_flags_reach_the_physics_of_every_replication():
     args = grasp.parser().parse_args(["--exp", "4.1", "--replications", "2", "--friction", "1.0",
                                       "--base-twist", "200", "--motor-gain", "5",
-                                      "--gravity", "0.5"])
-    physics = grasp.Physics(gravity=0.5, motor_gain=5.0, friction=1.0, base_twist=200.0)
+                                      "--gravity", "0.5", "--no-wrist-collision"])
+    physics = grasp.Physics(gravity=0.5, motor_gain=5.0, friction=1.0, base_twist=200.0,
+                            wrist_collision=False)
     assert [s.physics for s in grasp.setups_from(args)] == [physics, physics]
     assert grasp.starts_inside(physics, "4.1") == []      # 200 deg leaves §4.1's objects clear
 

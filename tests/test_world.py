@@ -261,3 +261,18 @@ def test_every_pair_of_bodies_has_the_physics_friction(friction):
     bodies += [(world.robot, link) for link in range(-1, len(grasp.JOINTS))]
     for body, link in bodies:
         assert world.client.getDynamicsInfo(body, link)[1] ** 2 == pytest.approx(friction)
+
+
+@pytest.mark.parametrize("wrist_collision", [True, False])
+def test_a_bent_wrist_drives_the_second_finger_into_its_box_unless_told_not_to(wrist_collision):
+    """Hand geometry: with E_Joint3 at 80 deg and the hand closed, the second finger lies in
+    the wrist's box; the fingers collide with it by default, and not under
+    --no-wrist-collision (which leaves every other self-contact alone)."""
+    world = grasp.World(grasp.Physics(gravity=0.0, wrist_collision=wrist_collision))
+    world.build(None)
+    posture = list(grasp.INITIAL_POSTURE_DEG[:5]) + [80.0, 30.0, 90.0, 45.0]
+    for joint, angle in enumerate(posture):
+        world.client.resetJointState(world.robot, joint, math.radians(angle), 0.0)
+    world.step()
+    pairs = {(r[3], r[4]) for r in world.client.getContactPoints(world.robot, world.robot)}
+    assert ((grasp.WRIST, grasp.FINGER2) in pairs) == wrist_collision
