@@ -1,5 +1,5 @@
-"""What makes a first held grasp so rare in §4.1? (issue 6, README "Which setting makes a
-grasp findable?")
+"""What makes a first held grasp so rare in §4.1? (issue 6, README "What makes a first held
+grasp so rare?")
 
 Under the defaults one §4.1 replication in three found a held grasp (seed 1, at generation
 3); seeds 2 and 3 never did. This probe asks which of the world's open settings (A2 base
@@ -8,12 +8,11 @@ each setting it runs the first GENERATIONS generations of §4.1's GA (population
 selection and mutation, the default fitness: held GP x 10000 + touch onsets) from the same
 initial genomes and random streams (seeds 1-3), on TRIALS trials an individual instead of
 20 to save time, and counts the grasps made by *every* individual, not only the best: a
-held grasp (the default GP, A7) and the paper's end test alone. It also runs the shipped
-controller (results/best-4.1.npz, evolved under the defaults) on the 100 test trials under
+held grasp (the default GP, A7) and the paper's end test alone. It also runs the best
+controller of the defaults (results/gp-held/best-4.1.npz) on the 100 test trials under
 each setting. Writes probe.csv (one row per setting, seed and generation) and shipped.csv
 beside this file. Run from the repository root: python results/probe-settings/probe.py
-(an hour here,
-sharing the 2 cores with other runs).
+(an hour here, sharing the 2 cores with other runs).
 """
 import csv
 import functools
@@ -55,7 +54,7 @@ def evaluate(genome, generation, setup):
 
 
 def test_shipped(index, physics):
-    genome, saved = grasp.load_genome(HERE.parents[0] / "best-4.1.npz")
+    genome, saved = grasp.load_genome(HERE.parents[0] / "gp-held" / "best-4.1.npz")
     setup = grasp.setup_from_dict(saved)
     net = grasp.controller_for(setup, genome)
     out = grasp.run_trial(grasp.world_for(physics), net, grasp.test_trials("4.1", 100)[index],

@@ -1,16 +1,15 @@
-"""How narrow is the evolved §4.1 grasp? (issue 6, README "Which setting makes a grasp
-findable?")
+"""How narrow is the evolved §4.1 grasp? (issue 6, README "What makes a first held grasp so
+rare?")
 
-Runs the shipped controller (results/best-4.1.npz, seed 1 generation 46, 48 of the 100
-test trials held under the defaults) and, for comparison, the scripted open-loop grasp
+Runs the defaults' best controller (results/gp-held/best-4.1.npz, seed 1 generation 46, 48
+of the 100 test trials held under the defaults) and, for comparison, the scripted open-loop grasp
 (grasp.SCRIPTED_GRASP, tuned at gravity 0.5) on the 100 §4.1 test trials with one setting of
 the world changed a little at a time (A3 motor gain, §3.1's friction, A1 gravity), counting
-held grasps (A7). Then it makes 100 mutants of the shipped genome as §3.2 makes children
+held grasps (A7). Then it makes 100 mutants of that genome as §3.2 makes children
 (each bit replaced by a random one with probability 0.02) and counts how many of the 50 test
 spheres (the objects it holds) each mutant holds. Writes robustness.csv and mutants.csv
 beside this file. Run from the repository root: python results/probe-settings/robustness.py
-(about 35 minutes
-here, sharing the 2 cores with other runs).
+(an hour here, sharing the 2 cores with other runs).
 """
 import csv
 import dataclasses
@@ -26,7 +25,7 @@ sys.path.insert(0, str(HERE.parents[1]))
 import ga  # noqa: E402
 import grasp  # noqa: E402
 
-SHIPPED = HERE.parents[0] / "best-4.1.npz"
+SHIPPED = HERE.parents[0] / "gp-held" / "best-4.1.npz"
 CHANGES = [("defaults", {}), ("motor gain 8", dict(motor_gain=8.0)),
            ("motor gain 9", dict(motor_gain=9.0)), ("motor gain 9.5", dict(motor_gain=9.5)),
            ("motor gain 10.5", dict(motor_gain=10.5)), ("motor gain 11", dict(motor_gain=11.0)),

@@ -1,4 +1,5 @@
-"""Why does the shipped §4.1 controller (results/best-4.1.npz) hold spheres and no cubes?
+"""Why does the defaults' best §4.1 controller (results/gp-held/best-4.1.npz, seed 1
+generation 46) hold spheres and no cubes?
 Runs it on objects outside §4.1's ranges and writes probe_shapes.csv beside this file:
 larger cubes, smaller spheres, and the first 20 test trials (cubes) made 4 and 16 times
 denser; and, to compare, test spheres 50-69 as they are. median_segment_steps: the
@@ -14,7 +15,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[3]))
 import grasp  # noqa: E402
 
-genome, saved = grasp.load_genome(Path(__file__).resolve().parents[2] / "best-4.1.npz")
+genome, saved = grasp.load_genome(Path(__file__).resolve().parents[1] / "best-4.1.npz")
 setup = grasp.setup_from_dict(saved)
 world, net = grasp.world_for(setup.physics), grasp.controller_for(setup, genome)
 
