@@ -88,8 +88,8 @@ class Physics:
     self_collision: bool = True  # robot parts collide with each other (§4.3)
     wrist_collision: bool = True  # the fingers collide with the wrist's box too. Our reading
                                 # of Figure 1 puts E_Joint3 on that box's top face, so a wrist
-                                # bent past 45-73 deg (the more, the more open the hand) drives
-                                # the second finger into the box; False lets them pass (README)
+                                # bent past 45 deg (hand closed) to 73 deg (open) drives the
+                                # second finger into the box; False lets them pass (README)
     solver_iterations: int = 50  # PyBullet's default. Fewer run faster but change behaviour
                                 # (README, Speed): an option, not a default.
     base_twist: float = 195.0   # deg about BASE_AXIS. A2: not in the text (Figure 3 is lost).
@@ -1177,7 +1177,7 @@ def parser() -> argparse.ArgumentParser:
     g.add_argument("--friction", type=at_least(0.0), default=Physics.friction,
                    help=f"friction coefficient of every pair of bodies (default "
                         f"{Physics.friction}, §3.1)")
-    g.add_argument("--base-twist", type=float, default=Physics.base_twist,
+    g.add_argument("--base-twist", type=at_least(0.0), default=Physics.base_twist,
                    help=f"deg, the arm's base turned about its axis, which decides where the "
                         f"hand starts (default {Physics.base_twist}); values that put the hand "
                         f"inside an object at the start are refused")

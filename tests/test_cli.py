@@ -164,6 +164,8 @@ def test_bad_genome_files_are_refused(runs, tmp_path):
     (["--exp", "4.1", "--motor-gain", "0"], "--motor-gain: expected a number above 0, got 0"),
     (["--exp", "4.1", "--gravity", "heavy"], "--gravity: expected a number, got 'heavy'"),
     (["--exp", "4.1", "--gravity", "nan"], "--gravity: expected a number at least 0, got nan"),
+    (["--exp", "4.1", "--base-twist", "inf"], "--base-twist: expected a number at least 0, "
+                                              "got inf"),
     (["--exp", "4.3", "--base-twist", "210"], "--base-twist 210 puts the hand inside the object "
                                               "at the start in 18 of §4.3's 100 test trials"),
     ([], "say which experiment"),

@@ -250,7 +250,6 @@ def test_spec_gravity_overloads_the_shoulder_near_the_object():
     assert ours < grasp.MAX_TORQUE
 
 
-
 @pytest.mark.parametrize("friction", [0.7, 1.0])
 def test_every_pair_of_bodies_has_the_physics_friction(friction):
     """§3.1's friction is of a pair; Bullet multiplies the two bodies' coefficients, so
@@ -267,7 +266,7 @@ def test_every_pair_of_bodies_has_the_physics_friction(friction):
 def test_a_bent_wrist_drives_the_second_finger_into_its_box_unless_told_not_to(wrist_collision):
     """Hand geometry: with E_Joint3 at 80 deg and the hand closed, the second finger lies in
     the wrist's box; the fingers collide with it by default, and not under
-    --no-wrist-collision (which leaves every other self-contact alone)."""
+    --no-wrist-collision."""
     world = grasp.World(grasp.Physics(gravity=0.0, wrist_collision=wrist_collision))
     world.build(None)
     posture = list(grasp.INITIAL_POSTURE_DEG[:5]) + [80.0, 30.0, 90.0, 45.0]
