@@ -581,12 +581,12 @@ def world_for(physics: Physics) -> World:
     return World(physics)
 
 
-def starts_inside(physics: Physics, exp: str) -> list:
-    """Indices of `exp`'s 100 test trials whose object the arm, in its initial posture,
-    overlaps (A2: a base twist other than the default may put the hand inside objects)."""
+def starts_inside(physics: Physics, trials) -> list:
+    """Indices of the `trials` whose object the arm, in its initial posture (§3.2), overlaps
+    (A2: the base's twist decides where the hand starts)."""
     world = world_for(physics)
     inside = []
-    for k, trial in enumerate(test_trials(exp, 100)):
+    for k, trial in enumerate(trials):
         world.build(trial)
         if world.client.getClosestPoints(world.robot, world.object, 0.0):
             inside.append(k)
@@ -1228,7 +1228,7 @@ def setups_from(args) -> list:
                       base_twist=args.base_twist, wrist_collision=args.wrist_collision,
                       solver_iterations=args.solver_iterations)
     if physics.base_twist != Physics.base_twist:     # the default is tested (test_scripted.py)
-        inside = starts_inside(physics, args.exp)
+        inside = starts_inside(physics, test_trials(args.exp, 100))
         if inside:
             raise UsageError(f"--base-twist {args.base_twist:g} puts the hand inside the object "
                              f"at the start in {len(inside)} of §{args.exp}'s 100 test trials "

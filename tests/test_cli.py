@@ -182,7 +182,7 @@ def test_world_flags_reach_the_physics_of_every_replication():
     physics = grasp.Physics(gravity=0.5, motor_gain=5.0, friction=1.0, base_twist=200.0,
                             wrist_collision=False)
     assert [s.physics for s in grasp.setups_from(args)] == [physics, physics]
-    assert grasp.starts_inside(physics, "4.1") == []      # 200 deg leaves §4.1's objects clear
+    assert grasp.starts_inside(physics, grasp.test_trials("4.1", 100)) == []   # 200 deg: clear
 
 
 def test_an_unwritable_output_folder_is_refused(tmp_path):

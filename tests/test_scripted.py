@@ -58,6 +58,5 @@ def test_fingertips_reach_the_whole_area_of_section_4_3():
 @pytest.mark.parametrize("exp", list(grasp.EXPERIMENTS))
 def test_no_object_starts_inside_the_arm(exp):
     """A2: the initial posture leaves room for every object of every experiment."""
-    for trial in grasp.draw_trials(exp, np.random.default_rng(1), 200):
-        WORLD.build(trial)
-        assert not WORLD.client.getClosestPoints(WORLD.robot, WORLD.object, 0.0), trial
+    trials = grasp.draw_trials(exp, np.random.default_rng(1), 200)
+    assert grasp.starts_inside(grasp.Physics(), trials) == []
