@@ -1022,12 +1022,13 @@ def ship(out_dir: Path, exp: str) -> Path:
 
 
 CAMERA = dict(eye=(1.9, 1.3, -1.9), target=(0.75, 0.25, -0.1), up=(0.0, 1.0, 0.0))
+FOV_DEG = 50.0                          # vertical field of view of every picture
 
 
 def render(world: World, width=320, height=240, camera=CAMERA) -> np.ndarray:
     c = world.client
     view = c.computeViewMatrix(camera["eye"], camera["target"], camera["up"])
-    proj = c.computeProjectionMatrixFOV(50, width / height, 0.1, 10)
+    proj = c.computeProjectionMatrixFOV(FOV_DEG, width / height, 0.1, 10)
     img = c.getCameraImage(width, height, view, proj, renderer=pybullet.ER_TINY_RENDERER)[2]
     return np.reshape(img, (height, width, 4))[:, :, :3].astype(np.uint8)
 
@@ -1045,14 +1046,35 @@ def picture(out_png: Path, trial: Trial = Trial("cube", (0.2,), 300.0, 0.0)) -> 
     return out_png
 
 
+SNAPSHOT_VIEW = (0.0, 1.0, -0.6)   # from above and in front (-Z): an arm that swings the object
+                                  # toward +Z stays in view, which CAMERA's view loses
+
+
+def framing(points, away=SNAPSHOT_VIEW, nearest: float = 2.0) -> dict:
+    """A camera looking from direction `away` at the middle of `points` (x, y, z), from far
+    enough (but at least `nearest` m) that all of them are in view."""
+    points = np.asarray(points, dtype=float)
+    centre = (points.min(axis=0) + points.max(axis=0)) / 2
+    radius = np.linalg.norm(points - centre, axis=1).max()
+    distance = max(nearest, 1.15 * radius / math.tan(math.radians(FOV_DEG / 2)))
+    eye = centre + distance * np.asarray(away) / np.linalg.norm(away)
+    return dict(eye=tuple(eye), target=tuple(centre), up=(0.0, 1.0, 0.0))
+
+
 def snapshots(path, out_png: Path, trial_index: int = 0, frames: int = 8) -> Path:
-    """Figures 5 and 8: eight frames of one trial, left to right, top to bottom."""
+    """Figures 5 and 8: eight frames of one trial, left to right, top to bottom. The camera
+    is fixed for the whole trial and frames the arm's base and everywhere the hand goes
+    (a first, unfilmed run of the same trial finds where that is)."""
     from PIL import Image
     genome, saved = load_genome(path)
     setup = setup_from_dict(saved)
     trial = test_trials(setup.exp, max(setup.test_trials, trial_index + 1))[trial_index]
     world = World(setup.physics, visuals=True)
     net = controller_for(setup, genome)
+    scouting = run_trial(world, net, trial, setup.steps, setup.remove_at,
+                         setup.experiment.sensors, record_path=True)
+    camera = framing(scouting.path + [BASE_POSITION, (trial.x, 0.0, trial.z)])
+    net.reset()
     when = set(np.linspace(0, setup.steps - 1, frames).astype(int).tolist())
     images = []
 
@@ -1061,7 +1083,7 @@ def snapshots(path, out_png: Path, trial_index: int = 0, frames: int = 8) -> Pat
 
         def __call__(self, sensors):
             if Filming.step in when:
-                images.append(render(world))
+                images.append(render(world, camera=camera))
             Filming.step += 1
             return net(sensors)
 
