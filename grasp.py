@@ -346,6 +346,7 @@ class Outcome:
     segments: int = 0           # finger segments that touched it at all, 0-3 (--nc segments)
     held: bool = False          # the robot touched the object at every step after the plane went
     yaw: float = float("nan")   # object's yaw at the end, deg in [0, 180) (World.object_yaw)
+    first_touch: int = -1       # the step a finger segment first touched the object (-1: never)
 
     def gp(self, judging: str) -> int:
         """GP of this trial (§3.2) as `judging` (one of GP_READINGS) reads it (A7): "end" is
@@ -372,6 +373,7 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
     (None: no object at all). `sensors` is 6 (§3.1) or 11 (§4.3) contact sensors."""
     world.build(trial)
     nc, onsets, before, ever, path, eleven = 0, 0, set(), set(), [], sensors == 11
+    first_touch = -1
     held = world.object is not None
     for step in range(steps):
         if step == remove_at:
@@ -390,6 +392,8 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
         if record_path:
             path.append(world.client.getLinkState(world.robot, PALM)[4])
         nc += len(on_object)
+        if on_object and first_touch < 0:
+            first_touch = step
         began = on_object - before
         onsets += len(began)
         ever |= began                       # a segment enters `ever` only when it begins to touch
@@ -398,7 +402,8 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
     held = held and world.object_touched and remove_at < steps
     height = world.object_height()
     grasped = int(height >= GRASP_HEIGHT and bool(on_object))
-    return Outcome(grasped, nc, height, onsets, path, len(ever), held, world.object_yaw())
+    return Outcome(grasped, nc, height, onsets, path, len(ever), held, world.object_yaw(),
+                   first_touch)
 
 
 def fitness(grasps: int, touches: int) -> int:
@@ -1093,9 +1098,19 @@ def snapshots(path, out_png: Path, trial_index: int = 0, frames: int = 8) -> Pat
     return out_png
 
 
+def footprint(trial: Trial) -> np.ndarray:
+    """The x, z corners (closed) of a cube's or bar's outline seen from above at the start."""
+    half = np.array(trial.size if trial.shape == "bar" else trial.size * 3) / 2
+    turn = np.reshape(pybullet.getMatrixFromQuaternion(
+        pybullet.getQuaternionFromEuler((0.0, math.radians(trial.yaw_deg), 0.0))), (3, 3))
+    corners = [(sx * half[0], 0.0, sz * half[2]) for sx, sz in ((1, 1), (1, -1), (-1, -1), (-1, 1), (1, 1))]
+    return np.array([turn @ c for c in corners])[:, [0, 2]] + (trial.x, trial.z)
+
+
 def trajectory(path, out_png: Path, n_trials: int = 10) -> Path:
-    """Figure 11: the hand's x-z path, thin lines with the cube at random positions, thick
-    line without any object."""
+    """Figure 11: the hand's x-z path, thin lines with the cube at random positions (its
+    outline at the start in the same colour, a dot where a finger first touches it),
+    thick line without any object."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -1103,19 +1118,23 @@ def trajectory(path, out_png: Path, n_trials: int = 10) -> Path:
     setup = setup_from_dict(saved)
     world = World(setup.physics)
     net = controller_for(setup, genome)
-    fig, ax = plt.subplots(figsize=(5, 5))
+    fig, ax = plt.subplots(figsize=(5.5, 6))
     trials = draw_trials("4.3", np.random.default_rng([TEST_SEED, 11]), n_trials)
-    for trial in trials + [None]:
+    for k, trial in enumerate(trials + [None]):
         net.reset()
         out = run_trial(world, net, trial, setup.steps, setup.remove_at,
                         setup.experiment.sensors, record_path=True)
         xyz = np.array(out.path)
-        ax.plot(xyz[:, 0], xyz[:, 2], color="k", lw=2.5 if trial is None else 0.7)
+        colour = "k" if trial is None else plt.cm.tab10(k % 10)
+        ax.plot(xyz[:, 0], xyz[:, 2], color=colour, lw=2.5 if trial is None else 0.8)
         if trial is not None:
-            ax.plot(trial.x, trial.z, "s", color="0.6", ms=4)
+            ax.plot(*footprint(trial).T, color=colour, lw=0.8, alpha=0.6)
+            if out.first_touch >= 0:
+                ax.plot(*xyz[out.first_touch, [0, 2]], "o", color=colour, ms=4)
     ax.add_patch(plt.Rectangle((0.75, -0.5), 0.5, 1.0, fill=False, ls="--", color="0.5"))
     ax.set(xlabel="x (m)", ylabel="z (m)", aspect="equal",    # dashed: §4.3's area
-           title="Figure 11: hand (palm) path; thick: no object")
+           title="Figure 11: hand (palm) path; thick: no object\n"
+                 "outline: the cube at the start; dot: a finger first touches it")
     fig.tight_layout()
     fig.savefig(out_png, dpi=120)
     plt.close(fig)

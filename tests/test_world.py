@@ -212,6 +212,18 @@ def test_nc_segments_count_each_finger_segment_once_a_trial():
     assert grasp.run_trial(WORLD, random_controller(0), None, 50, 40).segments == 0
 
 
+def test_first_touch_is_the_step_a_finger_first_touches_the_object():
+    """Figure 11's dots: cut the same trial just before first_touch and nothing has touched
+    the cube yet; one step more and a finger has."""
+    first = scripted_cube().first_touch
+    assert 0 < first < 700
+    world, script = grasp.World(grasp.SCRIPTED_PHYSICS), grasp.Keyframes(grasp.SCRIPTED_GRASP)
+    assert grasp.run_trial(world, script, CUBE, first, 700).touches == 0
+    script.reset()
+    assert grasp.run_trial(world, script, CUBE, first + 1, 700).touches > 0
+    assert grasp.run_trial(WORLD, random_controller(0), None, 50, 40).first_touch == -1
+
+
 def test_holding_torques_hold_the_arm_still():
     """World.holding_torques against the simulator itself: applied as motor torques they
     keep the arm still (no motor, it falls), in the initial posture and above-left of the
