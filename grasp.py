@@ -95,7 +95,8 @@ class Physics:
     base_twist: float = 195.0   # deg about BASE_AXIS. A2: not in the text (Figure 3 is lost).
                                 # Puts the open hand above and to the left of the object,
                                 # clear of every object of §4.1-§4.3 at the start (>= 3.6 cm),
-                                # and the scripted grasps still succeed (README).
+                                # and the scripted grasps succeed (README). §4.3's default;
+                                # §4.1 and §4.2 run at Experiment.base_twist, 210.
 
 
 @dataclass(frozen=True)
@@ -487,15 +488,25 @@ class Experiment:
     replications: int = 10      # §3.2
     population: int = 100       # §3.2
     test_trials: int = 100      # each generation's best is tested on these (Figures 4, 7, 10)
+    base_twist: float = Physics.base_twist  # A2, deg: where the hand starts (README: "Where
+                                # the hand starts"). 210 starts it 20 cm from §4.1's objects,
+                                # not 41, and first held grasps came far sooner there; it
+                                # would start inside 18 of §4.3's test cubes, so §4.3 keeps 195
+
+    def physics(self) -> Physics:
+        """The world this experiment runs in by default."""
+        return Physics(base_twist=self.base_twist)
 
 
 EXPERIMENTS = {
     "4.1": Experiment("4.1", "cubes (side 15-20 cm) and spheres (radius 10-15 cm)",
                       trials=20, steps=800, remove_at=700, generations=50, sensors=6,
-                      hidden=0, figure=4, paper_result="best run 100%, mean of 10 up to 83.6%"),
+                      hidden=0, figure=4, paper_result="best run 100%, mean of 10 up to 83.6%",
+                      base_twist=210.0),
     "4.2": Experiment("4.2", "bars 15 x 15 x 50 cm at any orientation",
                       trials=30, steps=1000, remove_at=900, generations=100, sensors=6,
-                      hidden=0, figure=7, paper_result="best run 97%, mean of 10 up to 76.4%"),
+                      hidden=0, figure=7, paper_result="best run 97%, mean of 10 up to 76.4%",
+                      base_twist=210.0),
     "4.3": Experiment("4.3", "20 cm cubes anywhere in x 0.75-1.25 m, z -0.5-0.5 m",
                       trials=20, steps=800, remove_at=700, generations=150, sensors=11,
                       hidden=4, figure=10, paper_result="best run up to 89%"),
@@ -734,6 +745,8 @@ def read_checkpoint(folder: Path, setup: Setup):
     differ = [k for k in mine if k not in NOT_COMPARED and saved.get(k) != mine[k]]
     if differ:
         lines = "; ".join(f"{k}: checkpoint {saved.get(k)!r}, command {mine[k]!r}" for k in differ)
+        if "physics.base_twist" in differ:    # §4.1 and §4.2's default changed from 195 to 210
+            lines += f"; pass --base-twist {saved['physics.base_twist']:g} to resume it"
         raise UsageError(f"{folder} holds a run with other settings ({lines}). Run the same "
                          f"command as before to resume it, choose another --out or --seed, or "
                          f"pass --fresh to delete it and start over.")
@@ -1218,9 +1231,10 @@ def parser() -> argparse.ArgumentParser:
     g.add_argument("--friction", type=at_least(0.0), default=Physics.friction,
                    help=f"friction coefficient of every pair of bodies (default "
                         f"{Physics.friction}, §3.1)")
-    g.add_argument("--base-twist", type=at_least(0.0), default=Physics.base_twist,
+    twists = ", ".join(f"{e.base_twist:g} for §{x}" for x, e in EXPERIMENTS.items())
+    g.add_argument("--base-twist", type=at_least(0.0),
                    help=f"deg, the arm's base turned about its axis, which decides where the "
-                        f"hand starts (default {Physics.base_twist}); values that put the hand "
+                        f"hand starts (A2; default {twists}); values that put the hand "
                         f"inside an object at the start are refused")
     g.add_argument("--no-wrist-collision", dest="wrist_collision", action="store_false",
                    help="let the fingers pass through the wrist's box, which a bent wrist "
@@ -1265,16 +1279,17 @@ def setups_from(args) -> list:
         raise UsageError(f"--population {population}: use a multiple of 5 (the best fifth "
                          f"reproduce with 5 copies each, §3.2)")
     n = args.replications or (1 if args.quick else e.replications)
+    twist = e.base_twist if args.base_twist is None else args.base_twist
     physics = Physics(gravity=args.gravity, motor_gain=args.motor_gain, friction=args.friction,
-                      base_twist=args.base_twist, wrist_collision=args.wrist_collision,
+                      base_twist=twist, wrist_collision=args.wrist_collision,
                       solver_iterations=args.solver_iterations)
-    if physics.base_twist != Physics.base_twist:     # the default is tested (test_scripted.py)
+    if twist != e.base_twist:           # the defaults are tested (test_scripted.py)
         inside = starts_inside(physics, test_trials(args.exp, 100))
         if inside:
-            raise UsageError(f"--base-twist {args.base_twist:g} puts the hand inside the object "
+            raise UsageError(f"--base-twist {twist:g} puts the hand inside the object "
                              f"at the start in {len(inside)} of §{args.exp}'s 100 test trials "
-                             f"(the first: trial {inside[0]}); the default "
-                             f"{Physics.base_twist:g} leaves every object clear")
+                             f"(the first: trial {inside[0]}); §{args.exp}'s default "
+                             f"{e.base_twist:g} leaves every object clear")
     return [Setup(exp=args.exp, seed=args.seed + k,
                   generations=scale.get("generations", e.generations), population=population,
                   parents=population // 5, trials=scale.get("trials", e.trials),

@@ -185,6 +185,23 @@ def test_world_flags_reach_the_physics_of_every_replication():
     assert grasp.starts_inside(physics, grasp.test_trials("4.1", 100)) == []   # 200 deg: clear
 
 
+def test_each_experiment_starts_at_its_own_base_twist_unless_told():
+    """A2: §4.1 and §4.2 default to 210 deg, §4.3 to 195; --base-twist overrides all three."""
+    twist = lambda *a: grasp.setups_from(grasp.parser().parse_args(a))[0].physics.base_twist
+    assert [twist("--exp", x) for x in ("4.1", "4.2", "4.3")] == [210.0, 210.0, 195.0]
+    assert [twist("--exp", x, "--base-twist", "195") for x in ("4.1", "4.2")] == [195.0, 195.0]
+
+
+def test_a_run_at_the_old_default_twist_says_how_to_resume(tmp_path):
+    cli("--exp", "4.1", *TINY, "--base-twist", "195", "--out", tmp_path)
+    proc = cli("--exp", "4.1", *TINY, "--out", tmp_path, ok=False)
+    assert proc.returncode == 2
+    assert "physics.base_twist: checkpoint 195.0, command 210.0" in proc.stderr
+    assert "pass --base-twist 195 to resume it" in proc.stderr
+    again = cli("--exp", "4.1", *TINY, "--base-twist", "195", "--out", tmp_path)
+    assert "already complete" in again.stdout
+
+
 def test_an_unwritable_output_folder_is_refused(tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("")

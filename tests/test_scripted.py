@@ -57,6 +57,8 @@ def test_fingertips_reach_the_whole_area_of_section_4_3():
 
 @pytest.mark.parametrize("exp", list(grasp.EXPERIMENTS))
 def test_no_object_starts_inside_the_arm(exp):
-    """A2: the initial posture leaves room for every object of every experiment."""
+    """A2: the initial posture leaves room for every object of every experiment, both at
+    the experiment's own base twist and at Physics()'s (where the scripted grasps run)."""
     trials = grasp.draw_trials(exp, np.random.default_rng(1), 200)
+    assert grasp.starts_inside(grasp.EXPERIMENTS[exp].physics(), trials) == []
     assert grasp.starts_inside(grasp.Physics(), trials) == []
