@@ -1051,13 +1051,14 @@ def render(world: World, width=320, height=240, camera=CAMERA) -> np.ndarray:
     return np.reshape(img, (height, width, 4))[:, :, :3].astype(np.uint8)
 
 
-def picture(out_png: Path, trial: Trial = Trial("cube", (0.2,), 300.0, 0.0)) -> Path:
-    """The counterpart of Figure 3: the arm in its initial posture beside the object, seen
-    from the front (looking along +Z) and from above."""
+def picture(out_png: Path, trial: Trial = Trial("cube", (0.2,), 300.0, 0.0),
+            physics: Physics = EXPERIMENTS["4.1"].physics()) -> Path:
+    """The counterpart of Figure 3: the arm in its initial posture beside the object (as
+    §4.1 starts), seen from the front (looking along +Z) and from above."""
     from PIL import Image
-    world = World(visuals=True)
+    world = World(physics, visuals=True)
     world.build(trial)
-    front = dict(eye=(0.6, 0.9, -3.2), target=(0.6, 0.45, 0.0), up=(0.0, 1.0, 0.0))
+    front = dict(eye=(0.6, 1.4, -3.1), target=(0.6, 0.4, 0.0), up=(0.0, 1.0, 0.0))
     above = dict(eye=(0.6, 3.4, -0.01), target=(0.6, 0.0, 0.0), up=(0.0, 0.0, 1.0))
     images = [render(world, 480, 360, camera) for camera in (front, above)]
     Image.fromarray(np.concatenate(images, axis=1)).save(out_png)
