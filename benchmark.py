@@ -141,7 +141,8 @@ def main():
     for exp in ("4.1", "4.3"):
         e = grasp.EXPERIMENTS[exp]
         setup = grasp.Setup(exp=exp, seed=1, generations=1, population=e.population, parents=20,
-                            trials=2, test_trials=1, steps=e.steps, remove_at=e.remove_at)
+                            trials=2, test_trials=1, steps=e.steps, remove_at=e.remove_at,
+                            physics=e.physics())
         trial = grasp.Trial("cube", (0.2,), 300.0, 0.0)
         cases = [(f"{exp} random genome (contact-light)",
                   lambda s=setup: grasp.controller_for(s, random_genome(s, 1)), trial,
