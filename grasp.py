@@ -1081,20 +1081,26 @@ def framing(points, away=SNAPSHOT_VIEW, nearest: float = 2.0) -> dict:
 
 
 def snapshots(path, out_png: Path, trial_index: int = 0, frames: int = 8) -> Path:
-    """Figures 5 and 8: eight frames of one trial, left to right, top to bottom. The camera
-    is fixed for the whole trial and frames the arm's base and everywhere the hand goes
-    (a first, unfilmed run of the same trial finds where that is)."""
-    from PIL import Image
+    """Figures 5 and 8: eight frames of one of a saved genome's test trials."""
     genome, saved = load_genome(path)
     setup = setup_from_dict(saved)
     trial = test_trials(setup.exp, max(setup.test_trials, trial_index + 1))[trial_index]
-    world = World(setup.physics, visuals=True)
-    net = controller_for(setup, genome)
-    scouting = run_trial(world, net, trial, setup.steps, setup.remove_at,
-                         setup.experiment.sensors, record_path=True)
+    return film(setup.physics, controller_for(setup, genome), trial, setup.steps,
+                setup.remove_at, setup.experiment.sensors, out_png, frames)
+
+
+def film(physics: Physics, net, trial: Trial, steps: int, remove_at: int, sensors: int,
+         out_png: Path, frames: int = 8) -> Path:
+    """`frames` frames of one trial of `net`, left to right, top to bottom. The camera is
+    fixed for the whole trial and frames the arm's base and everywhere the hand goes (a
+    first, unfilmed run of the same trial finds where that is)."""
+    from PIL import Image
+    world = World(physics, visuals=True)
+    net.reset()
+    scouting = run_trial(world, net, trial, steps, remove_at, sensors, record_path=True)
     camera = framing(scouting.path + [BASE_POSITION, (trial.x, 0.0, trial.z)])
     net.reset()
-    when = set(np.linspace(0, setup.steps - 1, frames).astype(int).tolist())
+    when = set(np.linspace(0, steps - 1, frames).astype(int).tolist())
     images = []
 
     class Filming:                      # the trial's controller, plus a camera after each step
@@ -1106,7 +1112,7 @@ def snapshots(path, out_png: Path, trial_index: int = 0, frames: int = 8) -> Pat
             Filming.step += 1
             return net(sensors)
 
-    run_trial(world, Filming(), trial, setup.steps, setup.remove_at, setup.experiment.sensors)
+    run_trial(world, Filming(), trial, steps, remove_at, sensors)
     rows = [np.concatenate(images[i:i + 4], axis=1) for i in range(0, len(images), 4)]
     Image.fromarray(np.concatenate(rows, axis=0)).save(out_png)
     return out_png
