@@ -1123,7 +1123,8 @@ def footprint(trial: Trial) -> np.ndarray:
     half = np.array(trial.size if trial.shape == "bar" else trial.size * 3) / 2
     turn = np.reshape(pybullet.getMatrixFromQuaternion(
         pybullet.getQuaternionFromEuler((0.0, math.radians(trial.yaw_deg), 0.0))), (3, 3))
-    corners = [(sx * half[0], 0.0, sz * half[2]) for sx, sz in ((1, 1), (1, -1), (-1, -1), (-1, 1), (1, 1))]
+    corners = [(sx * half[0], 0.0, sz * half[2])
+               for sx, sz in ((1, 1), (1, -1), (-1, -1), (-1, 1), (1, 1))]
     return np.array([turn @ c for c in corners])[:, [0, 2]] + (trial.x, trial.z)
 
 
