@@ -1,6 +1,7 @@
-"""§4.1's shipped controller (evolved on cubes and spheres at base twist 210) on §4.2's 100
-test bars, 1000 steps with the plane removed after 900 as §4.2 runs them. Not a §4.2 result:
-a probe of how far a cube-and-sphere grasp carries over to bars, and how it turns them.
+"""A §4.1 controller (seed 2's generation 14 at base twist 210, 93% of §4.1's test trials,
+shipped until generation 15 beat it) on §4.2's 100 test bars, 1000 steps with the plane
+removed after 900 as §4.2 runs them. Not a §4.2 result: a probe of how far a
+cube-and-sphere grasp carries over to bars, and how it turns them.
 
     python results/probe-settings/bars_by_41.py      # writes bars_by_41.csv and .png beside it
 """
@@ -14,7 +15,8 @@ import grasp  # noqa: E402
 
 
 def main():
-    genome, saved = grasp.load_genome(HERE.parents[1] / "results" / "best-4.1.npz")
+    genome, saved = grasp.load_genome(HERE.parents[1] / "results" / "base-twist-210" / "4.1" /
+                                      "seed-2" / "genomes" / "gen-0014.npz")
     setup = grasp.setup_from_dict(saved)
     bars = grasp.EXPERIMENTS["4.2"]
     world, net = grasp.World(setup.physics), grasp.controller_for(setup, genome)
