@@ -723,6 +723,20 @@ def setup_from_dict(d: dict) -> Setup:
     return Setup(**d)
 
 
+# The recorded settings that a command-line flag of the same name sets to a value
+# (--gravity 0.5, --nc steps), so that a refused resume can say what to pass.
+VALUED_FLAGS = ("generations", "population", "trials", "test_trials", "nc", "gp",
+                "physics.gravity", "physics.motor_gain", "physics.friction",
+                "physics.base_twist", "physics.solver_iterations")
+
+
+def as_flag(key: str, value) -> str:
+    """The flag that sets recorded setting `key` to `value`: ("physics.base_twist", 195.0)
+    -> "--base-twist 195"."""
+    text = format(value, "g") if isinstance(value, float) else str(value)
+    return f"--{key.split('.')[-1].replace('_', '-')} {text}"
+
+
 def read_checkpoint(folder: Path, setup: Setup):
     """(generation, population) to resume from, or None for a fresh run. A checkpoint of
     other settings, or a damaged one, is refused before anything is touched."""
@@ -745,8 +759,10 @@ def read_checkpoint(folder: Path, setup: Setup):
     differ = [k for k in mine if k not in NOT_COMPARED and saved.get(k) != mine[k]]
     if differ:
         lines = "; ".join(f"{k}: checkpoint {saved.get(k)!r}, command {mine[k]!r}" for k in differ)
-        if "physics.base_twist" in differ:    # §4.1 and §4.2's default changed from 195 to 210
-            lines += f"; pass --base-twist {saved['physics.base_twist']:g} to resume it"
+        flags = [as_flag(k, saved[k]) for k in differ
+                 if k in VALUED_FLAGS and saved.get(k) is not None]
+        if flags:               # e.g. a default changed since the run began (A2's twist did)
+            lines += f"; pass {' '.join(flags)} to resume it"
         raise UsageError(f"{folder} holds a run with other settings ({lines}). Run the same "
                          f"command as before to resume it, choose another --out or --seed, or "
                          f"pass --fresh to delete it and start over.")
@@ -1041,13 +1057,20 @@ def ship(out_dir: Path, exp: str) -> Path:
 
 CAMERA = dict(eye=(1.9, 1.3, -1.9), target=(0.75, 0.25, -0.1), up=(0.0, 1.0, 0.0))
 FOV_DEG = 50.0                          # vertical field of view of every picture
+NEAR, FAR = 0.1, 10.0                   # m, what a picture shows lies between these
+
+
+def camera_matrices(camera: dict, width: int, height: int) -> tuple:
+    """PyBullet's view and projection matrices (flat, column-major) of `camera`."""
+    view = pybullet.computeViewMatrix(camera["eye"], camera["target"], camera["up"])
+    proj = pybullet.computeProjectionMatrixFOV(FOV_DEG, width / height, NEAR, FAR)
+    return view, proj
 
 
 def render(world: World, width=320, height=240, camera=CAMERA) -> np.ndarray:
-    c = world.client
-    view = c.computeViewMatrix(camera["eye"], camera["target"], camera["up"])
-    proj = c.computeProjectionMatrixFOV(FOV_DEG, width / height, 0.1, 10)
-    img = c.getCameraImage(width, height, view, proj, renderer=pybullet.ER_TINY_RENDERER)[2]
+    view, proj = camera_matrices(camera, width, height)
+    img = world.client.getCameraImage(width, height, view, proj,
+                                      renderer=pybullet.ER_TINY_RENDERER)[2]
     return np.reshape(img, (height, width, 4))[:, :, :3].astype(np.uint8)
 
 
@@ -1071,10 +1094,14 @@ SNAPSHOT_VIEW = (0.0, 1.0, -0.6)   # from above and in front (-Z): an arm that s
 
 def framing(points, away=SNAPSHOT_VIEW, nearest: float = 2.0) -> dict:
     """A camera looking from direction `away` at the middle of `points` (x, y, z), from far
-    enough (but at least `nearest` m) that all of them are in view."""
+    enough (but at least `nearest` m, so that a short trial is not filmed from close up)
+    that all of them are in view. Points more than 2.8 m from their middle would reach
+    past FAR (a distance of 2.47 radii, and the farthest point one radius beyond)."""
     points = np.asarray(points, dtype=float)
     centre = (points.min(axis=0) + points.max(axis=0)) / 2
     radius = np.linalg.norm(points - centre, axis=1).max()
+    # a sphere of `radius` fits a cone of half-angle FOV/2 from radius / sin(FOV/2) away;
+    # 1.15 / tan(FOV/2) is a little more, a margin round the edge of the picture
     distance = max(nearest, 1.15 * radius / math.tan(math.radians(FOV_DEG / 2)))
     eye = centre + distance * np.asarray(away) / np.linalg.norm(away)
     return dict(eye=tuple(eye), target=tuple(centre), up=(0.0, 1.0, 0.0))
@@ -1120,7 +1147,7 @@ def film(physics: Physics, net, trial: Trial, steps: int, remove_at: int, sensor
 
 def footprint(trial: Trial) -> np.ndarray:
     """The x, z corners (closed) of a cube's or bar's outline seen from above at the start."""
-    half = np.array(trial.size if trial.shape == "bar" else trial.size * 3) / 2
+    half = np.array(trial.size if trial.shape == "bar" else trial.size * 3) / 2   # cube: side x3
     turn = np.reshape(pybullet.getMatrixFromQuaternion(
         pybullet.getQuaternionFromEuler((0.0, math.radians(trial.yaw_deg), 0.0))), (3, 3))
     corners = [(sx * half[0], 0.0, sz * half[2])

@@ -202,6 +202,18 @@ def test_a_run_at_the_old_default_twist_says_how_to_resume(tmp_path):
     assert "already complete" in again.stdout
 
 
+@pytest.mark.parametrize("key,value", [
+    ("generations", 3), ("population", 10), ("trials", 2), ("test_trials", 4), ("nc", "steps"),
+    ("gp", "end"), ("physics.gravity", 0.5), ("physics.motor_gain", 5.0),
+    ("physics.friction", 1.0), ("physics.base_twist", 200.0), ("physics.solver_iterations", 20)])
+def test_the_flag_a_refused_resume_names_sets_that_setting(key, value):
+    assert key in grasp.VALUED_FLAGS
+    setup = grasp.setups_from(grasp.parser().parse_args(
+        ["--exp", "4.1", *grasp.as_flag(key, value).split()]))[0]
+    d = grasp.setup_dict(setup)
+    assert (d["physics"][key[8:]] if key.startswith("physics.") else d[key]) == value
+
+
 def test_an_unwritable_output_folder_is_refused(tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("")

@@ -293,10 +293,7 @@ def test_a_bent_wrist_drives_the_second_finger_into_its_box_unless_told_not_to(w
 @given(st.lists(st.tuples(*[st.floats(-3.0, 3.0)] * 3), min_size=1, max_size=20))
 def test_the_snapshot_camera_has_every_point_in_view(points):
     """Figures 5 and 8: what `framing` is given (the hand's path, the base) is in the picture."""
-    camera = grasp.framing(points)
-    c = WORLD.client
-    view = np.array(c.computeViewMatrix(camera["eye"], camera["target"], camera["up"]))
-    proj = np.array(c.computeProjectionMatrixFOV(grasp.FOV_DEG, 320 / 240, 0.1, 10))
+    view, proj = map(np.array, grasp.camera_matrices(grasp.framing(points), 320, 240))
     clip = np.c_[np.array(points), np.ones(len(points))] @ view.reshape(4, 4) @ proj.reshape(4, 4)
     assert np.all(clip[:, 3] > 0)                                # in front of the camera
     assert np.all(np.abs(clip[:, :2] / clip[:, 3:]) <= 1.0)       # inside the frame
