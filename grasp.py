@@ -971,11 +971,18 @@ def replications(out_dir: Path, exp: str) -> list:
     return curves
 
 
-def furthest(curves) -> list:
-    """The success curves of the replications that got furthest: the mean is taken over these,
-    since one still running would cut it short."""
-    length = max(len(c.success) for c in curves)
-    return [c.success for c in curves if len(c.success) == length]
+def means(curves) -> list:
+    """The mean success curves to report, as (replications, curve) pairs: the mean of all the
+    replications over the generations they all have, then, where some ran further, the mean
+    of those that got furthest. The first is the paper's thick line cut short; the second
+    goes further but over fewer runs, and those may be the ones that were kept going."""
+    shortest = min(len(c.success) for c in curves)
+    found = [(len(curves), np.mean([c.success[:shortest] for c in curves], axis=0))]
+    longest = max(len(c.success) for c in curves)
+    if longest > shortest:
+        done = [c.success for c in curves if len(c.success) == longest]
+        found.append((len(done), np.mean(done, axis=0)))
+    return found
 
 
 def summary(out_dir: Path, exp: str) -> str:
@@ -990,11 +997,12 @@ def summary(out_dir: Path, exp: str) -> str:
                      f"{max(success):.0f}% (generation {gens[int(np.argmax(success))]}), last "
                      f"{len(last)} {min(last):.0f}-{max(last):.0f}% (mean {np.mean(last):.1f}%), "
                      f"mean over all {np.mean(success):.1f}%")
-    done = furthest(curves)
-    mean, length = np.mean(done, axis=0), len(done[0])
-    lines.append(f"mean of the {len(done)} replication{'s' * (len(done) != 1)} with {length} "
-                 f"generations: up to {mean.max():.1f}% (generation {int(np.argmax(mean))}), "
-                 f"{mean[-1]:.1f}% at the last")
+    for k, (n, mean) in enumerate(means(curves)):
+        which = f"all {n}" if k == 0 else f"the {n}"
+        lines.append(f"mean of {which} replication{'s' * (n != 1)} over "
+                     f"{'their' if n != 1 else 'its'} first {len(mean)} generations: up to "
+                     f"{mean.max():.1f}% (generation {int(np.argmax(mean))}), "
+                     f"{mean[-1]:.1f}% at the last")
     return "\n".join(lines)
 
 
@@ -1006,15 +1014,21 @@ def plot(out_dir: Path, exp: str) -> Path:
     curves = replications(out_dir, exp)
     e = EXPERIMENTS[exp]
     fig, ax = plt.subplots(figsize=(6, 4))
+    for k, c in enumerate(curves):      # each replication, faintly, so the spread shows
+        ax.plot(c.generations, c.success, lw=0.6, color="0.75",
+                label="each replication" if k == 0 else None)
     best = max(curves, key=lambda c: max(c.success))
     ax.plot(best.generations, best.success, lw=0.8, color="k",
             label=f"best replication ({best.name})")
-    done = furthest(curves)
-    length = len(done[0])
-    label = f"mean of {len(done)} replication{'s' * (len(done) != 1)}"
-    if len(done) < len(curves):
-        label += f" ({len(curves) - len(done)} unfinished left out)"
-    ax.plot(range(length), np.mean(done, axis=0), lw=2.5, color="k", label=label)
+    found = means(curves)
+    n, mean = found[0]
+    ax.plot(range(len(mean)), mean, lw=2.5, color="k",
+            label=f"mean of {'all ' * (len(found) > 1)}{n} replication{'s' * (n != 1)}")
+    if len(found) > 1:
+        n, mean = found[1]
+        ax.plot(range(len(mean)), mean, lw=2.5, color="0.45", ls="--",
+                label=f"mean of the {n} with {len(mean)} generations")
+    length = max(len(c.success) for c in curves)
     planned = max(c.planned for c in curves)
     title = f"Figure {e.figure} (§{exp}): each generation's best on the test trials"
     if length < planned:                # the axis runs to the end, so a partial run looks it

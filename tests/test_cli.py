@@ -291,7 +291,7 @@ def test_the_code_version_is_the_code_that_was_imported(monkeypatch):
     assert grasp.code_version() == version
 
 
-def test_summary_reports_the_best_run_and_the_mean_of_the_finished_ones(tmp_path):
+def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furthest(tmp_path):
     def write(seed, success):
         folder = tmp_path / "4.1" / f"seed-{seed}"
         folder.mkdir(parents=True)
@@ -300,12 +300,20 @@ def test_summary_reports_the_best_run_and_the_mean_of_the_finished_ones(tmp_path
         (folder / "stats.csv").write_text("\n".join(rows) + "\n")
     write(1, [0, 10, 40, 20])
     write(2, [0, 30, 20, 20])
-    write(3, [90, 90])                   # unfinished: left out of the mean
+    write(3, [90, 50])                   # unfinished: in the mean of all, not in the longer one
     lines = grasp.summary(tmp_path, "4.1").splitlines()
     assert lines[0] == ("seed-1: 4 generations in 4 min, best 40% (generation 2), "
                         "last 4 0-40% (mean 17.5%), mean over all 17.5%")
-    assert lines[-1] == ("mean of the 2 replications with 4 generations: up to 30.0% "
-                         "(generation 2), 20.0% at the last")
+    assert lines[-2] == ("mean of all 3 replications over their first 2 generations: up to "
+                         "30.0% (generation 0), 30.0% at the last")
+    assert lines[-1] == ("mean of the 2 replications over their first 4 generations: up to "
+                         "30.0% (generation 2), 20.0% at the last")
+    assert grasp.plot(tmp_path, "4.1").stat().st_size > 1000
+    (tmp_path / "4.1" / "seed-3" / "stats.csv").unlink()       # all as long: one mean
+    assert grasp.summary(tmp_path, "4.1").splitlines()[-1] == (
+        "mean of all 2 replications over their first 4 generations: up to 30.0% "
+        "(generation 2), 20.0% at the last")
+    assert len(grasp.summary(tmp_path, "4.1").splitlines()) == 3
 
 
 def test_an_unfinished_replication_says_how_far_it_got(tmp_path):
