@@ -959,7 +959,10 @@ def planned_generations(folder: Path, done: int) -> int:
 def replications(out_dir: Path, exp: str) -> list:
     """Every replication of `exp` under `out_dir` that has finished a generation."""
     curves = []
-    for folder in sorted((out_dir / exp).glob("seed-*")):
+    def by_seed(folder):                 # seed-2 before seed-10
+        number = folder.name.removeprefix("seed-")
+        return (int(number), "") if number.isdigit() else (math.inf, folder.name)
+    for folder in sorted((out_dir / exp).glob("seed-*"), key=by_seed):
         rows = read_stats(folder / "stats.csv")
         if rows:
             curves.append(Replication(folder.name, [int(r[0]) for r in rows],

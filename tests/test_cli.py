@@ -300,8 +300,9 @@ def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furt
         (folder / "stats.csv").write_text("\n".join(rows) + "\n")
     write(1, [0, 10, 40, 20])
     write(2, [0, 30, 20, 20])
-    write(3, [90, 50])                   # unfinished: in the mean of all, not in the longer one
+    write(10, [90, 50])                  # unfinished: in the mean of all, not in the longer one
     lines = grasp.summary(tmp_path, "4.1").splitlines()
+    assert [line.split(":")[0] for line in lines[:3]] == ["seed-1", "seed-2", "seed-10"]
     assert lines[0] == ("seed-1: 4 generations in 4 min, best 40% (generation 2), "
                         "last 4 0-40% (mean 17.5%), mean over all 17.5%")
     assert lines[-2] == ("mean of all 3 replications over their first 2 generations: up to "
@@ -309,7 +310,7 @@ def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furt
     assert lines[-1] == ("mean of the 2 replications over their first 4 generations: up to "
                          "30.0% (generation 2), 20.0% at the last")
     assert grasp.plot(tmp_path, "4.1").stat().st_size > 1000
-    (tmp_path / "4.1" / "seed-3" / "stats.csv").unlink()       # all as long: one mean
+    (tmp_path / "4.1" / "seed-10" / "stats.csv").unlink()      # all as long: one mean
     assert grasp.summary(tmp_path, "4.1").splitlines()[-1] == (
         "mean of all 2 replications over their first 4 generations: up to 30.0% "
         "(generation 2), 20.0% at the last")
