@@ -1001,7 +1001,7 @@ def summary(out_dir: Path, exp: str) -> str:
                      f"{len(last)} {min(last):.0f}-{max(last):.0f}% (mean {np.mean(last):.1f}%), "
                      f"mean over all {np.mean(success):.1f}%")
     for k, (n, mean) in enumerate(means(curves)):
-        which = f"all {n}" if k == 0 else f"the {n}"
+        which = f"all {n}" if k == 0 and n > 1 else f"the {n}"
         lines.append(f"mean of {which} replication{'s' * (n != 1)} over "
                      f"{'their' if n != 1 else 'its'} first {len(mean)} generations: up to "
                      f"{mean.max():.1f}% (generation {int(np.argmax(mean))}), "

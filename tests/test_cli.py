@@ -324,6 +324,9 @@ def test_an_unfinished_replication_says_how_far_it_got(tmp_path):
     (folder / "stats.csv").write_text("\n".join(rows) + "\n")
     (folder / "config.json").write_text(json.dumps({"exp": "4.2", "generations": 100}))
     assert grasp.summary(tmp_path, "4.2").startswith("seed-1: 3 of 100 generations in 3 min")
+    assert grasp.summary(tmp_path, "4.2").splitlines()[-1] == (
+        "mean of the 1 replication over its first 3 generations: up to 0.0% (generation 0), "
+        "0.0% at the last")
     assert grasp.plot(tmp_path, "4.2").stat().st_size > 1000
     (folder / "config.json").write_text("{not json")
     with pytest.raises(grasp.UsageError, match="config.json.*generations"):
