@@ -75,7 +75,8 @@ def test_replay_plot_snapshots_trajectory(runs):
     assert re.search(r"trial   0  bar .* yaw +[\d.]+ -> +[\d.]+  at", bars)   # §4.2: turned?
     proc = cli("--exp", "4.1", "--plot", "--out", runs)
     assert (runs / "4.1" / "figure-4.png").stat().st_size > 1000
-    assert "seed-1: 2 generations" in proc.stdout and "mean of the 10 replications" in proc.stdout
+    assert "seed-1: 2 generations" in proc.stdout
+    assert "mean of all 10 replications over their first 2 generations" in proc.stdout
     proc = cli("--snapshots", genome)
     assert genome.with_suffix(".snapshots.png").stat().st_size > 1000
     genome43 = runs / "4.3" / "seed-1" / "genomes" / "gen-0001.npz"
