@@ -1026,7 +1026,7 @@ def plot(out_dir: Path, exp: str) -> Path:
     found = means(curves)
     n, mean = found[0]
     ax.plot(range(len(mean)), mean, lw=2.5, color="k",
-            label=f"mean of {'all ' * (len(found) > 1)}{n} replication{'s' * (n != 1)}")
+            label=f"mean of {'all ' * (n > 1)}{n} replication{'s' * (n != 1)}")
     if len(found) > 1:
         n, mean = found[1]
         ax.plot(range(len(mean)), mean, lw=2.5, color="0.45", ls="--",
