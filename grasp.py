@@ -988,6 +988,12 @@ def means(curves) -> list:
     return found
 
 
+def how_many(n: int, every: bool) -> str:
+    """How a mean names its replications, in the summary and the figure alike: 'all 3
+    replications' when it takes every one, 'the 2 replications' (or 'the 1') otherwise."""
+    return f"{'all' if every and n > 1 else 'the'} {n} replication{'s' * (n != 1)}"
+
+
 def summary(out_dir: Path, exp: str) -> str:
     """The figures the paper reports (§4: the best replication's best, and the best of the
     mean over replications), for the README's table, one line per replication."""
@@ -1001,8 +1007,7 @@ def summary(out_dir: Path, exp: str) -> str:
                      f"{len(last)} {min(last):.0f}-{max(last):.0f}% (mean {np.mean(last):.1f}%), "
                      f"mean over all {np.mean(success):.1f}%")
     for k, (n, mean) in enumerate(means(curves)):
-        which = f"all {n}" if k == 0 and n > 1 else f"the {n}"
-        lines.append(f"mean of {which} replication{'s' * (n != 1)} over "
+        lines.append(f"mean of {how_many(n, every=k == 0)} over "
                      f"{'their' if n != 1 else 'its'} first {len(mean)} generations: up to "
                      f"{mean.max():.1f}% (generation {int(np.argmax(mean))}), "
                      f"{mean[-1]:.1f}% at the last")
@@ -1026,11 +1031,11 @@ def plot(out_dir: Path, exp: str) -> Path:
     found = means(curves)
     n, mean = found[0]
     ax.plot(range(len(mean)), mean, lw=2.5, color="k",
-            label=f"mean of {'all ' * (n > 1)}{n} replication{'s' * (n != 1)}")
+            label=f"mean of {how_many(n, every=True)}")
     if len(found) > 1:
         n, mean = found[1]
         ax.plot(range(len(mean)), mean, lw=2.5, color="0.45", ls="--",
-                label=f"mean of the {n} with {len(mean)} generations")
+                label=f"mean of {how_many(n, every=False)} with {len(mean)} generations")
     length = max(len(c.success) for c in curves)
     planned = max(c.planned for c in curves)
     title = f"Figure {e.figure} (§{exp}): each generation's best on the test trials"
