@@ -976,14 +976,15 @@ def replications(out_dir: Path, exp: str) -> list:
 
 def means(curves) -> list:
     """The mean success curves to report, as (replications, curve) pairs: the mean of all the
-    replications over the generations they all have, then, where some ran further, the mean
-    of those that got furthest. The first is the paper's thick line cut short; the second
-    goes further but over fewer runs, and those may be the ones that were kept going."""
+    replications over the generations they all have, then, where two or more ran further,
+    the mean of those that got furthest. The first is the paper's thick line cut short; the
+    second goes further but over fewer runs, and those may be the ones that were kept going.
+    One replication that ran further gets no mean of its own: it is its own line already."""
     shortest = min(len(c.success) for c in curves)
     found = [(len(curves), np.mean([c.success[:shortest] for c in curves], axis=0))]
     longest = max(len(c.success) for c in curves)
-    if longest > shortest:
-        done = [c.success for c in curves if len(c.success) == longest]
+    done = [c.success for c in curves if len(c.success) == longest]
+    if longest > shortest and len(done) > 1:
         found.append((len(done), np.mean(done, axis=0)))
     return found
 

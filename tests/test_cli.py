@@ -316,6 +316,10 @@ def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furt
         "mean of all 2 replications over their first 4 generations: up to 30.0% "
         "(generation 2), 20.0% at the last")
     assert len(grasp.summary(tmp_path, "4.1").splitlines()) == 3
+    write(3, [0, 0, 0, 0, 80, 90])       # one ran further: its line is its own, no mean of 1
+    lines = grasp.summary(tmp_path, "4.1").splitlines()
+    assert len(lines) == 4 and lines[-1].startswith("mean of all 3 replications over their "
+                                                    "first 4 generations")
 
 
 def test_an_unfinished_replication_says_how_far_it_got(tmp_path):
