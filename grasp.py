@@ -1042,7 +1042,9 @@ def plot(out_dir: Path, exp: str) -> Path:
     title = f"Figure {e.figure} (§{exp}): each generation's best on the test trials"
     if length < planned:                # the axis runs to the end, so a partial run looks it
         title += f"\n(unfinished: {length} of {planned} generations so far)"
-    ax.set(xlabel="generations", ylabel="% success", ylim=(0, 100),
+    # The y axis starts a little below 0 so that a replication stuck at 0% shows as a line
+    # of its own rather than hiding in the x axis.
+    ax.set(xlabel="generations", ylabel="% success", ylim=(-3, 101),
            xlim=(0, max(planned, length) - 1), title=title)
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.legend(loc="best")
