@@ -1015,6 +1015,15 @@ def summary(out_dir: Path, exp: str) -> str:
     return "\n".join(lines)
 
 
+def unfinished(curves) -> str:
+    """Which replications have not yet run their planned generations, and how far each got
+    ('unfinished: seed-1 17 of 100 generations'), or '' when all have: for the figure's
+    title, so that one finished replication does not make the figure look finished."""
+    short = [f"{c.name} {len(c.success)} of {c.planned}" for c in curves
+             if len(c.success) < c.planned]
+    return f"unfinished: {', '.join(short)} generations" if short else ""
+
+
 def plot(out_dir: Path, exp: str) -> Path:
     import matplotlib
     matplotlib.use("Agg")
@@ -1040,8 +1049,8 @@ def plot(out_dir: Path, exp: str) -> Path:
     length = max(len(c.success) for c in curves)
     planned = max(c.planned for c in curves)
     title = f"Figure {e.figure} (§{exp}): each generation's best on the test trials"
-    if length < planned:                # the axis runs to the end, so a partial run looks it
-        title += f"\n(unfinished: {length} of {planned} generations so far)"
+    if unfinished(curves):              # the axis runs to the end, so a partial run looks it
+        title += f"\n({unfinished(curves)})"
     # The y axis starts a little below 0 so that a replication stuck at 0% shows as a line
     # of its own rather than hiding in the x axis.
     ax.set(xlabel="generations", ylabel="% success", ylim=(-3, 101),

@@ -332,6 +332,11 @@ def test_an_unfinished_replication_says_how_far_it_got(tmp_path):
     assert grasp.summary(tmp_path, "4.2").splitlines()[-1] == (
         "mean of the 1 replication over its first 3 generations: up to 0.0% (generation 0), "
         "0.0% at the last")
+    assert grasp.unfinished(grasp.replications(tmp_path, "4.2")) == (
+        "unfinished: seed-1 3 of 100 generations")
+    (folder / "config.json").write_text(json.dumps({"exp": "4.2", "generations": 3}))
+    assert grasp.unfinished(grasp.replications(tmp_path, "4.2")) == ""
+    (folder / "config.json").write_text(json.dumps({"exp": "4.2", "generations": 100}))
     assert grasp.plot(tmp_path, "4.2").stat().st_size > 1000
     (folder / "config.json").write_text("{not json")
     with pytest.raises(grasp.UsageError, match="config.json.*generations"):
