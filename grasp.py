@@ -1049,8 +1049,9 @@ def plot(out_dir: Path, exp: str) -> Path:
     length = max(len(c.success) for c in curves)
     planned = max(c.planned for c in curves)
     title = f"Figure {e.figure} (§{exp}): each generation's best on the test trials"
-    if unfinished(curves):              # the axis runs to the end, so a partial run looks it
-        title += f"\n({unfinished(curves)})"
+    note = unfinished(curves)
+    if note:                            # the axis runs to the end, so a partial run looks it
+        title += f"\n({note})"
     # The y axis starts a little below 0 so that a replication stuck at 0% shows as a line
     # of its own rather than hiding in the x axis.
     ax.set(xlabel="generations", ylabel="% success", ylim=(-3, 101),
