@@ -991,7 +991,10 @@ def means(curves) -> list:
 
 def how_many(n: int, every: bool) -> str:
     """How a mean names its replications, in the summary and the figure alike: 'all 3
-    replications' when it takes every one, 'the 2 replications' (or 'the 1') otherwise."""
+    replications' (or 'both replications') when it takes every one, 'the 2 replications'
+    (or 'the 1') otherwise."""
+    if every and n == 2:
+        return "both replications"
     return f"{'all' if every and n > 1 else 'the'} {n} replication{'s' * (n != 1)}"
 
 

@@ -313,7 +313,7 @@ def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furt
     assert grasp.plot(tmp_path, "4.1").stat().st_size > 1000
     (tmp_path / "4.1" / "seed-10" / "stats.csv").unlink()      # all as long: one mean
     assert grasp.summary(tmp_path, "4.1").splitlines()[-1] == (
-        "mean of all 2 replications over their first 4 generations: up to 30.0% "
+        "mean of both replications over their first 4 generations: up to 30.0% "
         "(generation 2), 20.0% at the last")
     assert len(grasp.summary(tmp_path, "4.1").splitlines()) == 3
     write(3, [0, 0, 0, 0, 80, 90])       # one ran further: its line is its own, no mean of 1
