@@ -103,12 +103,20 @@ def generation_rng(seed: int, generation: int) -> np.random.Generator:
     return np.random.default_rng([seed, generation, 0])
 
 
+def evaluate_one(evaluate, generation: int, item):
+    """evaluate(genome, generation=g, individual=k) for one (k, genome) of the population
+    (module-level, so that a process pool can send it to its workers)."""
+    individual, genome = item
+    return evaluate(genome, generation=generation, individual=individual)
+
+
 def evolve(evaluate, n_bits: int, generations: int, seed: int, ga: GA = GA(),
            map=map, start=None, on_generation=None):
     """The generation loop of §3.2, in plain sight.
 
-    evaluate(genome, generation=g) returns the fitness, or a tuple whose first item is the
-    fitness (the rest, such as the number of grasps, is passed on). It is run through
+    evaluate(genome, generation=g, individual=k) returns the fitness of the population's k-th
+    genome, or a tuple whose first item is the fitness (the rest, such as the number of
+    grasps, is passed on). It is run through
     `map`: plain `map`, or a process pool's `map` for several cores (then `evaluate` must
     be picklable: a module-level function or a partial of one). `start` = (generation,
     population) resumes a run. After every generation `on_generation(generation,
@@ -126,7 +134,8 @@ def evolve(evaluate, n_bits: int, generations: int, seed: int, ga: GA = GA(),
                              f"{(ga.population, n_bits)}")
     evaluated, results = population, None
     while generation < generations:
-        results = list(map(partial(evaluate, generation=generation), population))  # evaluate
+        results = list(map(partial(evaluate_one, evaluate, generation),         # evaluate
+                           enumerate(population)))
         fitnesses = [r[0] if isinstance(r, tuple) else r for r in results]
         parents = select(fitnesses, ga.parents)                                  # the 20 best
         children = reproduce(population, parents, ga, generation_rng(seed, generation))  # 5 each

@@ -82,6 +82,7 @@ class Network:
             self.w_hid = np.hstack([blocks["w_in"].reshape(h, i), blocks["w_rec"].reshape(h, h)])
             self.b_hid = blocks["b_hid"]
             self.tau = blocks["tau"]
+            self.keep = 1.0 - self.tau          # (1 - tau_j) of Eq. 1, computed once
             self.w_out = blocks["w_out"].reshape(o, h)
         self.b_out = blocks["b_out"]
         self.w_direct = blocks["w_direct"].reshape(o, i) if arch.direct else None
@@ -100,7 +101,7 @@ class Network:
         # §4.3, Equation 1: A_j = b_j + sum_i w_ij O_i over the sensors and the internal
         # neurons' previous outputs; O_j = tau_j O_j(t-1) + (1 - tau_j) logistic(A_j).
         a = self.b_hid + self.w_hid @ np.concatenate((s, self.hidden))
-        self.hidden = self.tau * self.hidden + (1.0 - self.tau) * logistic(a)
+        self.hidden = self.tau * self.hidden + self.keep * logistic(a)
         a = self.b_out + self.w_out @ self.hidden                    # then the motors
         if self.w_direct is not None:
             a = a + self.w_direct @ s

@@ -11,7 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import cli as command_line
 import grasp
+import figures
+import runs
+import world
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ["--population", "5", "--trials", "2", "--test-trials", "2", "--generations", "2",
@@ -33,7 +37,7 @@ def stats(folder, drop_seconds=True):
 
 
 @pytest.fixture(scope="module")
-def runs(tmp_path_factory):
+def run_dir(tmp_path_factory):
     out = tmp_path_factory.mktemp("runs")
     for exp in grasp.EXPERIMENTS:
         proc = cli("--exp", exp, *TINY, "--out", out)
@@ -42,46 +46,46 @@ def runs(tmp_path_factory):
 
 
 @pytest.mark.parametrize("exp", list(grasp.EXPERIMENTS))
-def test_every_experiment_runs_to_its_final_save(runs, exp):
-    folder = runs / exp / "seed-1"
+def test_every_experiment_runs_to_its_final_save(run_dir, exp):
+    folder = run_dir / exp / "seed-1"
     config = json.loads((folder / "config.json").read_text())
     assert config["exp"] == exp and config["population"] == 5 and config["code_version"]
     rows = stats(folder)
-    assert rows[0] == list(grasp.STATS_HEADER[:-1]) and [r[0] for r in rows[1:]] == ["0", "1"]
+    assert rows[0] == list(runs.STATS_HEADER[:-1]) and [r[0] for r in rows[1:]] == ["0", "1"]
     assert sorted(p.name for p in (folder / "genomes").iterdir()) == ["gen-0000.npz", "gen-0001.npz"]
     with np.load(folder / "checkpoint.npz") as ck:
         assert int(ck["generation"]) == 2
         assert ck["population"].shape == (5, grasp.setup_from_dict(config).genome_bits)
 
 
-def test_running_again_resumes_a_finished_run_without_redoing_it(runs):
-    folder = runs / "4.1" / "seed-1"
+def test_running_again_resumes_a_finished_run_without_redoing_it(run_dir):
+    folder = run_dir / "4.1" / "seed-1"
     before = stats(folder, drop_seconds=False)
     config = json.loads((folder / "config.json").read_text())
     config["code_version"] = "started-by-older-code"
     (folder / "config.json").write_text(json.dumps(config))
-    proc = cli("--exp", "4.1", *TINY, "--out", runs)
+    proc = cli("--exp", "4.1", *TINY, "--out", run_dir)
     assert "already complete" in proc.stdout
     assert stats(folder, drop_seconds=False) == before
     # the record of the code that made the run is kept
     assert json.loads((folder / "config.json").read_text())["code_version"] == "started-by-older-code"
 
 
-def test_replay_plot_snapshots_trajectory(runs):
-    genome = runs / "4.1" / "seed-1" / "genomes" / "gen-0001.npz"
+def test_replay_plot_snapshots_trajectory(run_dir):
+    genome = run_dir / "4.1" / "seed-1" / "genomes" / "gen-0001.npz"
     proc = cli("--replay", genome)
     assert "trial   0" in proc.stdout and "success" in proc.stdout
-    bars = cli("--replay", runs / "4.2" / "seed-1" / "genomes" / "gen-0001.npz").stdout
+    bars = cli("--replay", run_dir / "4.2" / "seed-1" / "genomes" / "gen-0001.npz").stdout
     assert re.search(r"trial   0  bar .* yaw +[\d.]+ -> +[\d.]+  at", bars)   # §4.2: turned?
-    proc = cli("--exp", "4.1", "--plot", "--out", runs)
-    assert (runs / "4.1" / "figure-4.png").stat().st_size > 1000
+    proc = cli("--exp", "4.1", "--plot", "--out", run_dir)
+    assert (run_dir / "4.1" / "figure-4.png").stat().st_size > 1000
     assert "seed-1: 2 generations" in proc.stdout
     assert "mean of all 10 replications over their first 2 generations" in proc.stdout
-    proc = cli("--snapshots", genome)
-    assert genome.with_suffix(".snapshots.png").stat().st_size > 1000
-    genome43 = runs / "4.3" / "seed-1" / "genomes" / "gen-0001.npz"
-    proc = cli("--trajectory", genome43)
-    assert genome43.with_suffix(".trajectory.png").stat().st_size > 1000
+    proc = cli("--snapshots", genome, "--out", run_dir)
+    assert (run_dir / "gen-0001.trial-0.snapshots.png").stat().st_size > 1000
+    genome43 = run_dir / "4.3" / "seed-1" / "genomes" / "gen-0001.npz"
+    proc = cli("--trajectory", genome43, "--out", run_dir)
+    assert (run_dir / "gen-0001.trajectory.png").stat().st_size > 1000
 
 
 def interrupt_after(calls):
@@ -117,13 +121,13 @@ def test_stopped_and_resumed_equals_uninterrupted_with_1_and_2_workers(tmp_path)
         assert np.array_equal(a, b)
 
 
-def test_a_checkpoint_of_other_settings_is_refused_and_kept(runs):
-    ck = runs / "4.2" / "seed-1" / "checkpoint.npz"
+def test_a_checkpoint_of_other_settings_is_refused_and_kept(run_dir):
+    ck = run_dir / "4.2" / "seed-1" / "checkpoint.npz"
     before = ck.read_bytes()
-    proc = cli("--exp", "4.2", *TINY[:-4], "--generations", "3", "--workers", "1", "--out", runs,
+    proc = cli("--exp", "4.2", *TINY[:-6], "--trials", "3", "--workers", "1", "--out", run_dir,
                ok=False)
     assert proc.returncode == 2
-    assert "generations: checkpoint 2, command 3" in proc.stderr and "--fresh" in proc.stderr
+    assert "trials: config.json 2, command 3" in proc.stderr and "--fresh" in proc.stderr
     assert ck.read_bytes() == before
 
 
@@ -138,8 +142,8 @@ def test_a_damaged_checkpoint_is_refused_before_anything_is_touched(tmp_path):
     assert (folder / "checkpoint.npz").read_bytes() == b"PK\x03\x04 not really a zip"
 
 
-def test_bad_genome_files_are_refused(runs, tmp_path):
-    genome = runs / "4.1" / "seed-1" / "genomes" / "gen-0000.npz"
+def test_bad_genome_files_are_refused(run_dir, tmp_path):
+    genome = run_dir / "4.1" / "seed-1" / "genomes" / "gen-0000.npz"
     proc = cli("--replay", genome, "--exp", "4.3", ok=False)
     assert proc.returncode == 2 and "genome of experiment 4.1, not 4.3" in proc.stderr
     with np.load(genome) as f:
@@ -177,18 +181,18 @@ def test_bad_arguments_get_clear_messages(args, message):
 
 
 def test_world_flags_reach_the_physics_of_every_replication():
-    args = grasp.parser().parse_args(["--exp", "4.1", "--replications", "2", "--friction", "1.0",
+    args = command_line.parser().parse_args(["--exp", "4.1", "--replications", "2", "--friction", "1.0",
                                       "--base-twist", "200", "--motor-gain", "5",
                                       "--gravity", "0.5", "--no-wrist-collision"])
-    physics = grasp.Physics(gravity=0.5, motor_gain=5.0, friction=1.0, base_twist=200.0,
+    physics = world.Physics(gravity=0.5, motor_gain=5.0, friction=1.0, base_twist=200.0,
                             wrist_collision=False)
-    assert [s.physics for s in grasp.setups_from(args)] == [physics, physics]
-    assert grasp.starts_inside(physics, grasp.test_trials("4.1", 100)) == []   # 200 deg: clear
+    assert [s.physics for s in command_line.setups_from(args)] == [physics, physics]
+    assert world.starts_inside(physics, grasp.test_trials("4.1", 100)) == []   # 200 deg: clear
 
 
 def test_each_experiment_starts_at_its_own_base_twist_unless_told():
     """A2: §4.1 and §4.2 default to 210 deg, §4.3 to 195; --base-twist overrides all three."""
-    twist = lambda *a: grasp.setups_from(grasp.parser().parse_args(a))[0].physics.base_twist
+    twist = lambda *a: command_line.setups_from(command_line.parser().parse_args(a))[0].physics.base_twist
     assert [twist("--exp", x) for x in ("4.1", "4.2", "4.3")] == [210.0, 210.0, 195.0]
     assert [twist("--exp", x, "--base-twist", "195") for x in ("4.1", "4.2")] == [195.0, 195.0]
 
@@ -197,7 +201,7 @@ def test_a_run_at_the_old_default_twist_says_how_to_resume(tmp_path):
     cli("--exp", "4.1", *TINY, "--base-twist", "195", "--out", tmp_path)
     proc = cli("--exp", "4.1", *TINY, "--out", tmp_path, ok=False)
     assert proc.returncode == 2
-    assert "physics.base_twist: checkpoint 195.0, command 210.0" in proc.stderr
+    assert "physics.base_twist: config.json 195.0, command 210.0" in proc.stderr
     assert "pass --base-twist 195 to resume it" in proc.stderr
     again = cli("--exp", "4.1", *TINY, "--base-twist", "195", "--out", tmp_path)
     assert "already complete" in again.stdout
@@ -208,10 +212,10 @@ def test_a_run_at_the_old_default_twist_says_how_to_resume(tmp_path):
     ("gp", "end"), ("physics.gravity", 0.5), ("physics.motor_gain", 5.0),
     ("physics.friction", 1.0), ("physics.base_twist", 200.0), ("physics.solver_iterations", 20)])
 def test_the_flag_a_refused_resume_names_sets_that_setting(key, value):
-    assert key in grasp.VALUED_FLAGS
-    setup = grasp.setups_from(grasp.parser().parse_args(
-        ["--exp", "4.1", *grasp.as_flag(key, value).split()]))[0]
-    d = grasp.setup_dict(setup)
+    assert key in runs.VALUED_FLAGS
+    setup = command_line.setups_from(command_line.parser().parse_args(
+        ["--exp", "4.1", *runs.as_flag(key, value).split()]))[0]
+    d = runs.setup_dict(setup)
     assert (d["physics"][key[8:]] if key.startswith("physics.") else d[key]) == value
 
 
@@ -265,7 +269,7 @@ def test_records_older_than_a_setting_are_read_with_the_value_they_ran_with(tmp_
     per step, without direct links, with 50 solver iterations, judging GP at the end: that is
     how its checkpoint and genomes are read, whatever today's defaults are, so it resumes only
     under its own settings."""
-    old = grasp.setup_dict(grasp.Setup(exp="4.1", seed=1, generations=3, population=5,
+    old = runs.setup_dict(grasp.Setup(exp="4.1", seed=1, generations=3, population=5,
                                        parents=1, trials=2, test_trials=2, steps=800,
                                        remove_at=700))
     del old["nc"], old["direct"], old["physics"]["solver_iterations"], old["gp"]
@@ -276,33 +280,34 @@ def test_records_older_than_a_setting_are_read_with_the_value_they_ran_with(tmp_
     folder.mkdir(parents=True)
     np.savez(folder / "checkpoint.npz", generation=1, setup=json.dumps(old),
              population=np.zeros((5, setup.genome_bits), dtype=np.uint8))
-    assert grasp.read_checkpoint(folder, setup)[0] == 1
-    with pytest.raises(grasp.UsageError, match="nc: checkpoint 'steps', command 'onsets'"):
-        grasp.read_checkpoint(folder, dataclasses.replace(setup, nc="onsets"))
-    with pytest.raises(grasp.UsageError, match="direct: checkpoint False, command True"):
-        grasp.read_checkpoint(folder, dataclasses.replace(setup, direct=True))
-    with pytest.raises(grasp.UsageError, match="gp: checkpoint 'end', command 'held'"):
-        grasp.read_checkpoint(folder, dataclasses.replace(setup, gp="held"))
+    (folder / "stats.csv").write_text(",".join(runs.STATS_HEADER) + "\n0,0,0.0,0,0.0,1.0\n")
+    assert runs.read_checkpoint(folder, setup)[0] == 1
+    with pytest.raises(runs.UsageError, match="nc: checkpoint 'steps', command 'onsets'"):
+        runs.read_checkpoint(folder, dataclasses.replace(setup, nc="onsets"))
+    with pytest.raises(runs.UsageError, match="direct: checkpoint False, command True"):
+        runs.read_checkpoint(folder, dataclasses.replace(setup, direct=True))
+    with pytest.raises(runs.UsageError, match="gp: checkpoint 'end', command 'held'"):
+        runs.read_checkpoint(folder, dataclasses.replace(setup, gp="held"))
 
 
 def test_the_code_version_is_the_code_that_was_imported(monkeypatch):
     """Editing the sources during a run must not change the version its records name."""
-    version = grasp.code_version()
+    version = runs.code_version()
     monkeypatch.setattr(grasp.Path, "read_bytes", lambda self: b"edited while running")
-    assert grasp.code_version() == version
+    assert runs.code_version() == version
 
 
 def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furthest(tmp_path):
     def write(seed, success):
         folder = tmp_path / "4.1" / f"seed-{seed}"
         folder.mkdir(parents=True)
-        rows = [",".join(grasp.STATS_HEADER)]
+        rows = [",".join(runs.STATS_HEADER)]
         rows += [f"{g},0,0,0,{x},60" for g, x in enumerate(success)]
         (folder / "stats.csv").write_text("\n".join(rows) + "\n")
     write(1, [0, 10, 40, 20])
     write(2, [0, 30, 20, 20])
     write(10, [90, 50])                  # unfinished: in the mean of all, not in the longer one
-    lines = grasp.summary(tmp_path, "4.1").splitlines()
+    lines = figures.summary(tmp_path, "4.1").splitlines()
     assert [line.split(":")[0] for line in lines[:3]] == ["seed-1", "seed-2", "seed-10"]
     assert lines[0] == ("seed-1: 4 generations in 4 min, best 40% (generation 2), "
                         "last 4 0-40% (mean 17.5%), mean over all 17.5%")
@@ -310,14 +315,14 @@ def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furt
                          "30.0% (generation 0), 30.0% at the last")
     assert lines[-1] == ("mean of the 2 replications over their first 4 generations: up to "
                          "30.0% (generation 2), 20.0% at the last")
-    assert grasp.plot(tmp_path, "4.1").stat().st_size > 1000
+    assert figures.plot(tmp_path, "4.1").stat().st_size > 1000
     (tmp_path / "4.1" / "seed-10" / "stats.csv").unlink()      # all as long: one mean
-    assert grasp.summary(tmp_path, "4.1").splitlines()[-1] == (
+    assert figures.summary(tmp_path, "4.1").splitlines()[-1] == (
         "mean of both replications over their first 4 generations: up to 30.0% "
         "(generation 2), 20.0% at the last")
-    assert len(grasp.summary(tmp_path, "4.1").splitlines()) == 3
+    assert len(figures.summary(tmp_path, "4.1").splitlines()) == 3
     write(3, [0, 0, 0, 0, 80, 90])       # one ran further: its line is its own, no mean of 1
-    lines = grasp.summary(tmp_path, "4.1").splitlines()
+    lines = figures.summary(tmp_path, "4.1").splitlines()
     assert len(lines) == 4 and lines[-1].startswith("mean of all 3 replications over their "
                                                     "first 4 generations")
 
@@ -325,19 +330,19 @@ def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furt
 def test_an_unfinished_replication_says_how_far_it_got(tmp_path):
     folder = tmp_path / "4.2" / "seed-1"
     folder.mkdir(parents=True)
-    rows = [",".join(grasp.STATS_HEADER)] + [f"{g},0,0,0,0.0,60" for g in range(3)]
+    rows = [",".join(runs.STATS_HEADER)] + [f"{g},0,0,0,0.0,60" for g in range(3)]
     (folder / "stats.csv").write_text("\n".join(rows) + "\n")
     (folder / "config.json").write_text(json.dumps({"exp": "4.2", "generations": 100}))
-    assert grasp.summary(tmp_path, "4.2").startswith("seed-1: 3 of 100 generations in 3 min")
-    assert grasp.summary(tmp_path, "4.2").splitlines()[-1] == (
+    assert figures.summary(tmp_path, "4.2").startswith("seed-1: 3 of 100 generations in 3 min")
+    assert figures.summary(tmp_path, "4.2").splitlines()[-1] == (
         "mean of the 1 replication over its first 3 generations: up to 0.0% (generation 0), "
         "0.0% at the last")
-    assert grasp.unfinished(grasp.replications(tmp_path, "4.2")) == (
+    assert figures.unfinished(figures.replications(tmp_path, "4.2")) == (
         "unfinished: seed-1 3 of 100 generations")
     (folder / "config.json").write_text(json.dumps({"exp": "4.2", "generations": 3}))
-    assert grasp.unfinished(grasp.replications(tmp_path, "4.2")) == ""
+    assert figures.unfinished(figures.replications(tmp_path, "4.2")) == ""
     (folder / "config.json").write_text(json.dumps({"exp": "4.2", "generations": 100}))
-    assert grasp.plot(tmp_path, "4.2").stat().st_size > 1000
+    assert figures.plot(tmp_path, "4.2").stat().st_size > 1000
     (folder / "config.json").write_text("{not json")
-    with pytest.raises(grasp.UsageError, match="config.json.*generations"):
-        grasp.summary(tmp_path, "4.2")
+    with pytest.raises(runs.UsageError, match="config.json.*generations"):
+        figures.summary(tmp_path, "4.2")

@@ -5,6 +5,7 @@ import csv
 import pytest
 
 import grasp
+import runs
 
 distributed = pytest.importorskip("dask.distributed")
 
@@ -26,6 +27,6 @@ def test_a_run_on_a_local_dask_cluster_equals_the_serial_run(tmp_path):
 
 
 def test_an_unreachable_scheduler_is_a_clear_error():
-    with pytest.raises(grasp.UsageError, match="cannot reach a Dask scheduler"):
+    with pytest.raises(runs.UsageError, match="cannot reach a Dask scheduler"):
         with grasp.evaluator(1, "tcp://127.0.0.1:1"):
             pass

@@ -66,7 +66,7 @@ def test_each_parent_has_exactly_five_children_descended_from_it():
     assert all(np.array_equal(elite[5 * k], pop[p]) for k, p in enumerate(parents))
 
 
-def ones(genome, generation):
+def ones(genome, generation, individual=0):
     """A cheap stand-in fitness: the number of 1 bits."""
     return int(np.sum(genome))
 

@@ -7,47 +7,48 @@ import numpy as np
 import pytest
 
 import grasp
+import world
 
 
-def reference_trial(world, controller, trial, steps, remove_at, sensors=6):
+def reference_trial(w, controller, trial, steps, remove_at, sensors=6):
     """§3.2's loop written plainly: no bound calls, every contact row read in full."""
-    c, robot = world.client, world.robot
-    world.build(trial)
+    c, robot = w.client, w.robot
+    w.build(trial)
     nc = 0
     for step in range(steps):
         if step == remove_at:
-            c.setCollisionFilterGroupMask(world.plane, -1, 0, 0)
+            c.setCollisionFilterGroupMask(w.plane, -1, 0, 0)
         angles = [c.getJointState(robot, j)[0] for j in range(9)]
         touching, on_object, points = set(), set(), []
         for row in c.getContactPoints():
-            if row[8] > grasp.CONTACT_TOLERANCE:
+            if row[8] > world.CONTACT_TOLERANCE:
                 continue
             for body, link, pos, other in ((row[1], row[3], row[5], row[2]),
                                            (row[2], row[4], row[6], row[1])):
                 if body == robot:
                     touching.add(link)
                     points.append((link, pos))
-                    if other == world.object and link in grasp.FINGER_LINKS:
+                    if other == w.object and link in world.FINGER_LINKS:
                         on_object.add(link)
         if sensors == 6:
-            contact = [float(link in touching) for link in grasp.CONTACT_LINKS_6]
+            contact = [float(link in touching) for link in world.CONTACT_LINKS_6]
         else:
-            contact = world.contact_sensors_11(touching, points)
+            contact = w.contact_sensors_11(touching, points)
         proprio = [min(1.0, max(0.0, (a - lo) / (hi - lo)))
-                   for a, lo, hi in zip(angles, world.lower, world.upper)]
+                   for a, lo, hi in zip(angles, w.lower, w.upper)]
         outputs = controller(proprio + contact)
         speeds = []
-        for out, a, lo, hi in zip(outputs, angles, world.lower, world.upper):
-            v = world.physics.motor_gain * (lo + out * (hi - lo) - a)
-            speeds.append(max(-grasp.MAX_SPEED, min(grasp.MAX_SPEED, v)))
+        for out, a, lo, hi in zip(outputs, angles, w.lower, w.upper):
+            v = w.physics.motor_gain * (lo + out * (hi - lo) - a)
+            speeds.append(max(-world.MAX_SPEED, min(world.MAX_SPEED, v)))
         c.setJointMotorControlArray(robot, list(range(9)), 0,  # 0 = VELOCITY_CONTROL
-                                    targetVelocities=speeds, forces=[grasp.MAX_TORQUE] * 9)
+                                    targetVelocities=speeds, forces=[world.MAX_TORQUE] * 9)
         c.stepSimulation()
         nc += len(on_object)
-    touching = {row[3] for row in c.getContactPoints(robot, world.object)
-                if row[8] <= grasp.CONTACT_TOLERANCE and row[3] in grasp.FINGER_LINKS}
-    height = c.getBasePositionAndOrientation(world.object)[0][1]
-    return int(height >= grasp.GRASP_HEIGHT and bool(touching)), nc, height
+    touching = {row[3] for row in c.getContactPoints(robot, w.object)
+                if row[8] <= world.CONTACT_TOLERANCE and row[3] in world.FINGER_LINKS}
+    height = c.getBasePositionAndOrientation(w.object)[0][1]
+    return int(height >= world.GRASP_HEIGHT and bool(touching)), nc, height
 
 
 @pytest.mark.parametrize("exp", ["4.1", "4.3"])
@@ -55,13 +56,13 @@ def test_fast_loop_equals_the_plain_loop(exp):
     e = grasp.EXPERIMENTS[exp]
     setup = grasp.Setup(exp=exp, seed=1, generations=1, population=5, parents=1, trials=3,
                         test_trials=3, steps=e.steps, remove_at=e.remove_at)
-    world = grasp.World()
+    w = world.World()
     controllers = [lambda s=seed: grasp.controller_for(setup, np.random.default_rng(s).integers(
         0, 2, setup.genome_bits)) for seed in range(3)]
     if exp == "4.1":
-        controllers.append(lambda: grasp.Keyframes(grasp.SCRIPTED_GRASP))   # contact-heavy
+        controllers.append(lambda: world.Keyframes(world.SCRIPTED_GRASP))   # contact-heavy
     for make in controllers:
         for trial in grasp.test_trials(exp, 100)[::40]:
-            fast = grasp.run_trial(world, make(), trial, e.steps, e.remove_at, e.sensors)
-            plain = reference_trial(world, make(), trial, e.steps, e.remove_at, e.sensors)
+            fast = grasp.run_trial(w, make(), trial, e.steps, e.remove_at, e.sensors)
+            plain = reference_trial(w, make(), trial, e.steps, e.remove_at, e.sensors)
             assert (fast.grasped, fast.touches, fast.height) == plain

@@ -4,9 +4,9 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-import grasp
+import world
 
-ROOT = ET.parse(grasp.URDF).getroot()
+ROOT = ET.parse(world.URDF).getroot()
 LINKS = {l.get("name"): l for l in ROOT.findall("link")}
 JOINTS = {j.get("name"): j for j in ROOT.findall("joint")}
 
@@ -61,15 +61,15 @@ def test_inertia_is_that_of_the_solid_shape(name):
 
 
 def test_joint_names_order_and_paper_ranges():
-    assert tuple(JOINTS) == grasp.JOINTS
+    assert tuple(JOINTS) == world.JOINTS
     for name, (low, high) in PAPER_JOINTS.items():
         limit = JOINTS[name].find("limit")
         assert float(limit.get("lower")) == pytest.approx(low, abs=1e-6)
         assert float(limit.get("upper")) == pytest.approx(high, abs=1e-6)
         assert float(limit.get("effort")) == pytest.approx(10.0)                 # Nm, §3.1
         assert float(limit.get("velocity")) == pytest.approx(math.radians(500), rel=1e-4)
-    assert [tuple(map(math.radians, r)) for r in grasp.JOINT_RANGES_DEG] == pytest.approx(
-        [PAPER_JOINTS[n] for n in grasp.JOINTS], abs=1e-6)
+    assert [tuple(map(math.radians, r)) for r in world.JOINT_RANGES_DEG] == pytest.approx(
+        [PAPER_JOINTS[n] for n in world.JOINTS], abs=1e-6)
 
 
 def test_axes_r_about_y_e_about_z():
@@ -84,8 +84,8 @@ def test_axes_r_about_y_e_about_z():
 def test_base_axis_and_position():
     import numpy as np
     import pybullet
-    q = grasp.base_orientation(grasp.Physics().base_twist)
+    q = world.base_orientation(world.Physics().base_twist)
     m = np.array(pybullet.getMatrixFromQuaternion(q)).reshape(3, 3)
-    axis = np.array(grasp.BASE_AXIS) / np.linalg.norm(grasp.BASE_AXIS)
+    axis = np.array(world.BASE_AXIS) / np.linalg.norm(world.BASE_AXIS)
     assert m[:, 1] == pytest.approx(axis, abs=1e-6)       # local +Y along (0, -0.86, -0.5)
-    assert grasp.BASE_POSITION == (0.0, 1.15, 0.0)
+    assert world.BASE_POSITION == (0.0, 1.15, 0.0)

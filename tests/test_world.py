@@ -8,9 +8,11 @@ import pytest
 from hypothesis import HealthCheck, example, given, settings, strategies as st
 
 import grasp
+import figures
+import world
 
-WORLD = grasp.World()
-CUBE = grasp.Trial("cube", (0.2,), 300.0, 0.0)
+WORLD = world.World()
+CUBE = world.Trial("cube", (0.2,), 300.0, 0.0)
 LIMIT_TOLERANCE = math.radians(3.0)     # the solver's limits are soft: of 151 random
                                         # controllers, seed 125 overshot R_Joint2's by 2.65 deg,
                                         # the next worst by 1.66 deg
@@ -49,7 +51,7 @@ def test_random_controllers_never_leave_the_joint_ranges(seed):
 def test_proprioception_matches_the_joint_angles():
     WORLD.build(None)
     values = WORLD.proprioception(WORLD.joint_angles())
-    for v, deg, (lo, hi) in zip(values, grasp.INITIAL_POSTURE_DEG, grasp.JOINT_RANGES_DEG):
+    for v, deg, (lo, hi) in zip(values, world.INITIAL_POSTURE_DEG, world.JOINT_RANGES_DEG):
         assert v == pytest.approx((deg - lo) / (hi - lo), abs=1e-6)
 
 
@@ -57,11 +59,11 @@ def test_the_initial_posture_touches_nothing_and_holds_still():
     WORLD.build(CUBE)
     for _ in range(50):
         angles = WORLD.joint_angles()
-        WORLD.act(grasp.Keyframes([(0, list(grasp.INITIAL_POSTURE_DEG))])(None), angles)
+        WORLD.act(world.Keyframes([(0, list(world.INITIAL_POSTURE_DEG))])(None), angles)
         WORLD.client.stepSimulation()
         touching, on_object, _ = WORLD.touches()
         assert touching == set() and on_object == set()
-    drift = np.degrees(np.abs(np.array(WORLD.joint_angles()) - np.radians(grasp.INITIAL_POSTURE_DEG)))
+    drift = np.degrees(np.abs(np.array(WORLD.joint_angles()) - np.radians(world.INITIAL_POSTURE_DEG)))
     assert drift.max() < 1.0
 
 
@@ -78,29 +80,29 @@ def poke(link, local):
     WORLD.act([0.5] * 9, WORLD.joint_angles())
     WORLD.client.stepSimulation()
     touching, on_object, points = WORLD.touches(with_points=True)
-    contact6 = [1.0 if l in touching else 0.0 for l in grasp.CONTACT_LINKS_6]
+    contact6 = [1.0 if l in touching else 0.0 for l in world.CONTACT_LINKS_6]
     return touching, on_object, contact6, WORLD.contact_sensors_11(touching, points)
 
 
-CENTRES = {grasp.CYLINDER1: (0, 0.25, 0.12), grasp.CYLINDER2: (0, 0.25, 0.12),
-           grasp.PALM: (0, 0.05, 0.12), grasp.FINGER1: (0, 0.1, 0.09),
-           grasp.PHALANX: (0, 0.1, 0.115), grasp.FINGER2: (0, 0.1, 0.09)}
+CENTRES = {world.CYLINDER1: (0, 0.25, 0.12), world.CYLINDER2: (0, 0.25, 0.12),
+           world.PALM: (0, 0.05, 0.12), world.FINGER1: (0, 0.1, 0.09),
+           world.PHALANX: (0, 0.1, 0.115), world.FINGER2: (0, 0.1, 0.09)}
 
 
-@pytest.mark.parametrize("index,link", list(enumerate(grasp.CONTACT_LINKS_6)))
+@pytest.mark.parametrize("index,link", list(enumerate(world.CONTACT_LINKS_6)))
 def test_each_contact_sensor_fires_for_its_own_body_only(index, link):
     touching, on_object, contact6, _ = poke(link, CENTRES[link])
     assert contact6 == [1.0 if k == index else 0.0 for k in range(6)]
-    assert on_object == ({link} if link in grasp.FINGER_LINKS else set())
+    assert on_object == ({link} if link in world.FINGER_LINKS else set())
 
 
 # §4.3's 11 sensors: 3 cylinders, (interior, exterior) x (finger1, phalanx, finger2), 2 tips.
 @pytest.mark.parametrize("link,local,index", [
-    (grasp.FINGER1, (-0.03, 0.1, 0.0), 3), (grasp.FINGER1, (0.03, 0.1, 0.0), 4),
-    (grasp.PHALANX, (-0.03, 0.1, 0.0), 5), (grasp.PHALANX, (0.03, 0.1, 0.0), 6),
-    (grasp.FINGER2, (0.03, 0.1, 0.0), 7), (grasp.FINGER2, (-0.03, 0.1, 0.0), 8),
-    (grasp.PHALANX, (0.0, 0.205, 0.0), 9), (grasp.FINGER2, (0.0, 0.205, 0.0), 10),
-    (grasp.PALM, (0.0, 0.05, 0.13), 2)])
+    (world.FINGER1, (-0.03, 0.1, 0.0), 3), (world.FINGER1, (0.03, 0.1, 0.0), 4),
+    (world.PHALANX, (-0.03, 0.1, 0.0), 5), (world.PHALANX, (0.03, 0.1, 0.0), 6),
+    (world.FINGER2, (0.03, 0.1, 0.0), 7), (world.FINGER2, (-0.03, 0.1, 0.0), 8),
+    (world.PHALANX, (0.0, 0.205, 0.0), 9), (world.FINGER2, (0.0, 0.205, 0.0), 10),
+    (world.PALM, (0.0, 0.05, 0.13), 2)])
 def test_eleven_sensors_tell_interior_exterior_and_tips(link, local, index):
     *_, contact11 = poke(link, local)
     assert contact11 == [1.0 if k == index else 0.0 for k in range(11)]
@@ -113,31 +115,31 @@ def test_fingers_touch_each_other_and_the_sensors_see_it():
         WORLD.act(WORLD.proprioception(angles)[:6] + [1.0, 1.0, 1.0], angles)
         WORLD.client.stepSimulation()
         touching, _, _ = WORLD.touches()
-        if {grasp.PHALANX, grasp.FINGER2} <= touching or {grasp.FINGER1, grasp.FINGER2} <= touching:
+        if {world.PHALANX, world.FINGER2} <= touching or {world.FINGER1, world.FINGER2} <= touching:
             return
     pytest.fail(f"closed fingers never touched each other (touching: {touching})")
 
 
 def test_without_a_grasp_the_object_falls_when_the_plane_goes():
     WORLD.build(CUBE)
-    out = grasp.run_trial(WORLD, grasp.Keyframes([(0, list(grasp.INITIAL_POSTURE_DEG))]),
+    out = grasp.run_trial(WORLD, world.Keyframes([(0, list(world.INITIAL_POSTURE_DEG))]),
                           CUBE, steps=400, remove_at=100)
-    fall = 0.5 * WORLD.physics.gravity * (300 * grasp.TIME_STEP) ** 2     # 1.5 s of free fall
+    fall = 0.5 * WORLD.physics.gravity * (300 * world.TIME_STEP) ** 2     # 1.5 s of free fall
     assert out.grasped == 0 and out.touches == 0
     assert out.height == pytest.approx(CUBE.half_height() - fall, abs=0.01)
 
 
 def test_a_trial_does_not_depend_on_what_ran_before():
-    a = grasp.Trial("sphere", (0.12,), 250.0, 10.0)
-    b = grasp.Trial("cube", (0.17,), 450.0, 60.0, x=0.9, z=0.2)
+    a = world.Trial("sphere", (0.12,), 250.0, 10.0)
+    b = world.Trial("cube", (0.17,), 450.0, 60.0, x=0.9, z=0.2)
     ctl = random_controller(5)
     first = grasp.run_trial(WORLD, random_controller(5), a, 300, 250, record_path=True)
     grasp.run_trial(WORLD, random_controller(6), b, 300, 250)
-    grasp.run_trial(grasp.World(), ctl, b, 100, 50)
+    grasp.run_trial(world.World(), ctl, b, 100, 50)
     again = grasp.run_trial(WORLD, random_controller(5), a, 300, 250, record_path=True)
     assert (first.grasped, first.touches, first.height) == (again.grasped, again.touches, again.height)
     assert first.path == again.path                              # bit-identical, every step
-    fresh = grasp.run_trial(grasp.World(), random_controller(5), a, 300, 250, record_path=True)
+    fresh = grasp.run_trial(world.World(), random_controller(5), a, 300, 250, record_path=True)
     assert fresh.path == first.path
 
 
@@ -149,20 +151,20 @@ def test_fitness_is_grasps_times_10000_plus_touches(gp, nc):
 
 
 def test_objects_rest_on_the_plane_with_the_papers_sizes():
-    for trial, y in [(CUBE, 0.1), (grasp.Trial("sphere", (0.125,), 300, 0), 0.125),
-                     (grasp.Trial("bar", (0.15, 0.15, 0.5), 150, 30), 0.075)]:
+    for trial, y in [(CUBE, 0.1), (world.Trial("sphere", (0.125,), 300, 0), 0.125),
+                     (world.Trial("bar", (0.15, 0.15, 0.5), 150, 30), 0.075)]:
         WORLD.build(trial)
         pos, _ = WORLD.client.getBasePositionAndOrientation(WORLD.object)
         assert pos[1] == pytest.approx(y)
         assert WORLD.client.getDynamicsInfo(WORLD.object, -1)[0] == pytest.approx(trial.mass())
     with pytest.raises(ValueError, match="unknown object shape 'cone'"):
-        WORLD.build(grasp.Trial("cone", (0.1,), 100, 0))
+        WORLD.build(world.Trial("cone", (0.1,), 100, 0))
 
 
 @settings(max_examples=20, deadline=None)
 @given(st.floats(-360.0, 360.0))
 def test_object_yaw_reads_back_the_bars_yaw_at_the_start(yaw):
-    WORLD.build(grasp.Trial("bar", (0.15, 0.15, 0.5), 150, yaw))
+    WORLD.build(world.Trial("bar", (0.15, 0.15, 0.5), 150, yaw))
     read = WORLD.object_yaw()
     assert 0.0 <= read < 180.0
     difference = (read - yaw) % 180.0                  # a bar at yaw and at yaw + 180 is the same
@@ -170,17 +172,17 @@ def test_object_yaw_reads_back_the_bars_yaw_at_the_start(yaw):
 
 
 def test_axial_mean_treats_orientations_180_deg_apart_as_one():
-    assert grasp.axial_mean([30.0, 30.0, 210.0]) == pytest.approx((30.0, 1.0))
-    mean, r = grasp.axial_mean([10.0, 170.0])          # 20 deg apart across 0, not 160
+    assert figures.axial_mean([30.0, 30.0, 210.0]) == pytest.approx((30.0, 1.0))
+    mean, r = figures.axial_mean([10.0, 170.0])          # 20 deg apart across 0, not 160
     assert min(mean, 180.0 - mean) == pytest.approx(0.0, abs=1e-9)
     assert r == pytest.approx(math.cos(math.radians(20.0)))
-    assert grasp.axial_mean([0.0, 45.0, 90.0, 135.0])[1] == pytest.approx(0.0, abs=1e-12)
+    assert figures.axial_mean([0.0, 45.0, 90.0, 135.0])[1] == pytest.approx(0.0, abs=1e-12)
 
 
 @functools.cache
 def scripted_cube() -> grasp.Outcome:
     """The scripted grasp of CUBE at SCRIPTED_PHYSICS, run once for the tests that read it."""
-    return grasp.run_trial(grasp.World(grasp.SCRIPTED_PHYSICS), grasp.Keyframes(grasp.SCRIPTED_GRASP),
+    return grasp.run_trial(world.World(world.SCRIPTED_PHYSICS), world.Keyframes(world.SCRIPTED_GRASP),
                            CUBE, 800, 700)
 
 
@@ -217,10 +219,10 @@ def test_first_touch_is_the_step_a_finger_first_touches_the_object():
     the cube yet; one step more and a finger has."""
     first = scripted_cube().first_touch
     assert 0 < first < 700
-    world, script = grasp.World(grasp.SCRIPTED_PHYSICS), grasp.Keyframes(grasp.SCRIPTED_GRASP)
-    assert grasp.run_trial(world, script, CUBE, first, 700).touches == 0
+    w, script = world.World(world.SCRIPTED_PHYSICS), world.Keyframes(world.SCRIPTED_GRASP)
+    assert grasp.run_trial(w, script, CUBE, first, 700).touches == 0
     script.reset()
-    assert grasp.run_trial(world, script, CUBE, first + 1, 700).touches > 0
+    assert grasp.run_trial(w, script, CUBE, first + 1, 700).touches > 0
     assert grasp.run_trial(WORLD, random_controller(0), None, 50, 40).first_touch == -1
 
 
@@ -229,24 +231,24 @@ def test_holding_torques_hold_the_arm_still():
     keep the arm still (no motor, it falls), in the initial posture and above-left of the
     object (the scripted grasp's second pose with the wrist and fingers as at the start, so
     that no joint is at a limit and nothing touches)."""
-    world = grasp.World()
-    c, joints = world.client, world.joint_ids
-    above_left = grasp.SCRIPTED_GRASP[1][1][:5] + (30, 0, 0, 0)
-    for pose in (grasp.INITIAL_POSTURE_DEG, above_left):
+    w = world.World()
+    c, joints = w.client, w.joint_ids
+    above_left = world.SCRIPTED_GRASP[1][1][:5] + (30, 0, 0, 0)
+    for pose in (world.INITIAL_POSTURE_DEG, above_left):
         moved = {}
         for name, hold in (("held", True), ("free", False)):
-            world.build(None)
+            w.build(None)
             q = list(np.radians(pose))
-            torques = world.holding_torques(q) if hold else [0.0] * len(joints)
+            torques = w.holding_torques(q) if hold else [0.0] * len(joints)
             for j, a in enumerate(q):                # both start at rest in the pose
-                c.resetJointState(world.robot, j, a, 0.0)
-            c.setJointMotorControlArray(world.robot, joints, pybullet.VELOCITY_CONTROL,
+                c.resetJointState(w.robot, j, a, 0.0)
+            c.setJointMotorControlArray(w.robot, joints, pybullet.VELOCITY_CONTROL,
                                         forces=[0.0] * len(joints))      # motors off
             for _ in range(80):
-                c.setJointMotorControlArray(world.robot, joints, pybullet.TORQUE_CONTROL,
+                c.setJointMotorControlArray(w.robot, joints, pybullet.TORQUE_CONTROL,
                                             forces=torques)
                 c.stepSimulation()
-            moved[name] = np.degrees(np.abs(np.array(world.joint_angles()) - q)).max()
+            moved[name] = np.degrees(np.abs(np.array(w.joint_angles()) - q)).max()
         assert moved["held"] < 0.05 and moved["free"] > 1.0, moved
 
 
@@ -254,24 +256,24 @@ def test_spec_gravity_overloads_the_shoulder_near_the_object():
     """A1 (README): at SPEC's 0.98 m/s^2 the shoulder (E_Joint1) needs ~18 Nm, far above its
     10 Nm, to hold the arm above-left of the object (the scripted grasp's second pose); at
     the default gravity it needs less than 10 Nm."""
-    pose = list(np.radians(grasp.SCRIPTED_GRASP[1][1]))
-    shoulder = grasp.JOINTS.index("E_Joint1")
-    spec = abs(grasp.World(grasp.Physics(gravity=0.98)).holding_torques(pose)[shoulder])
-    ours = abs(grasp.World().holding_torques(pose)[shoulder])
-    assert spec > 1.7 * grasp.MAX_TORQUE
-    assert ours < grasp.MAX_TORQUE
+    pose = list(np.radians(world.SCRIPTED_GRASP[1][1]))
+    shoulder = world.JOINTS.index("E_Joint1")
+    spec = abs(world.World(world.Physics(gravity=0.98)).holding_torques(pose)[shoulder])
+    ours = abs(world.World().holding_torques(pose)[shoulder])
+    assert spec > 1.7 * world.MAX_TORQUE
+    assert ours < world.MAX_TORQUE
 
 
 @pytest.mark.parametrize("friction", [0.7, 1.0])
 def test_every_pair_of_bodies_has_the_physics_friction(friction):
     """§3.1's friction is of a pair; Bullet multiplies the two bodies' coefficients, so
     each body (the object, the plane, every link of the robot) gets its square root."""
-    world = grasp.World(grasp.Physics(friction=friction))
-    world.build(CUBE)
-    bodies = [(world.object, -1), (world.plane, -1)]
-    bodies += [(world.robot, link) for link in range(-1, len(grasp.JOINTS))]
+    w = world.World(world.Physics(friction=friction))
+    w.build(CUBE)
+    bodies = [(w.object, -1), (w.plane, -1)]
+    bodies += [(w.robot, link) for link in range(-1, len(world.JOINTS))]
     for body, link in bodies:
-        assert world.client.getDynamicsInfo(body, link)[1] ** 2 == pytest.approx(friction)
+        assert w.client.getDynamicsInfo(body, link)[1] ** 2 == pytest.approx(friction)
 
 
 @pytest.mark.parametrize("wrist_collision", [True, False])
@@ -279,21 +281,21 @@ def test_a_bent_wrist_drives_the_second_finger_into_its_box_unless_told_not_to(w
     """Hand geometry: with E_Joint3 at 80 deg and the hand closed, the second finger lies in
     the wrist's box; the fingers collide with it by default, and not under
     --no-wrist-collision."""
-    world = grasp.World(grasp.Physics(gravity=0.0, wrist_collision=wrist_collision))
-    world.build(None)
-    posture = list(grasp.INITIAL_POSTURE_DEG[:5]) + [80.0, 30.0, 90.0, 45.0]
+    w = world.World(world.Physics(gravity=0.0, wrist_collision=wrist_collision))
+    w.build(None)
+    posture = list(world.INITIAL_POSTURE_DEG[:5]) + [80.0, 30.0, 90.0, 45.0]
     for joint, angle in enumerate(posture):
-        world.client.resetJointState(world.robot, joint, math.radians(angle), 0.0)
-    world.step()
-    pairs = {(r[3], r[4]) for r in world.client.getContactPoints(world.robot, world.robot)}
-    assert ((grasp.WRIST, grasp.FINGER2) in pairs) == wrist_collision
+        w.client.resetJointState(w.robot, joint, math.radians(angle), 0.0)
+    w.step()
+    pairs = {(r[3], r[4]) for r in w.client.getContactPoints(w.robot, w.robot)}
+    assert ((world.WRIST, world.FINGER2) in pairs) == wrist_collision
 
 
 @settings(max_examples=30, deadline=None)
 @given(st.lists(st.tuples(*[st.floats(-3.0, 3.0)] * 3), min_size=1, max_size=20))
 def test_the_snapshot_camera_has_every_point_in_view(points):
     """Figures 5 and 8: what `framing` is given (the hand's path, the base) is in the picture."""
-    view, proj = map(np.array, grasp.camera_matrices(grasp.framing(points), 320, 240))
+    view, proj = map(np.array, figures.camera_matrices(figures.framing(points), 320, 240))
     clip = np.c_[np.array(points), np.ones(len(points))] @ view.reshape(4, 4) @ proj.reshape(4, 4)
     assert np.all(clip[:, 3] > 0)                                # in front of the camera
     assert np.all(np.abs(clip[:, :2] / clip[:, 3:]) <= 1.0)       # inside the frame

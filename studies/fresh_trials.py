@@ -1,0 +1,41 @@
+"""Each shipped controller on 100 trials it was never chosen on: the test trials drawn from
+other seeds (--test-seed), beside its figure on the fixed test set that chose it (the
+science issue: a best-of-many figure on one test set is biased upward). Writes
+results/studies/fresh_trials.csv, which tests/test_shipped.py checks. Run from the
+repository root (a few minutes on one core):
+
+    python studies/fresh_trials.py
+"""
+import csv
+import sys
+from functools import partial
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+import grasp  # noqa: E402
+import runs  # noqa: E402
+
+SEEDS = (12345, 777)        # the fresh draws: 100 trials each, never seen in evolution
+
+
+def main():
+    rows = []
+    for exp in ("4.1", "4.2", "4.3"):
+        genome, saved = runs.load_genome(ROOT / "results" / f"best-{exp}.npz")
+        setup = grasp.setup_from_dict(saved)
+        fixed = sum(map(partial(grasp.test_one, genome=genome, setup=setup), range(100)))
+        row = {"exp": exp, "fixed_test_set": fixed}
+        for seed in SEEDS:
+            row[f"seed_{seed}"] = sum(map(partial(grasp.test_one, genome=genome, setup=setup,
+                                                  seed=seed), range(100)))
+        rows.append(row)
+        print(row, flush=True)
+    with open(ROOT / "results" / "studies" / "fresh_trials.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+if __name__ == "__main__":
+    main()

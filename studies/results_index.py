@@ -1,0 +1,101 @@
+"""Write results/README.md: one line for every run folder under results/, with the command
+that resumes (or, for a finished run, reports) it, how far it got, and its figure.
+
+The command is worked out from each replication's config.json: every recorded setting that
+differs from today's default for its experiment becomes the flag that sets it, so the line
+stays true when a default changes. Run from the repository root:
+
+    python studies/results_index.py
+"""
+import json
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+import grasp  # noqa: E402
+import runs  # noqa: E402
+
+PLANNED = {"screening/draw-shared/4.1": 10,     # replications a run was started for, where
+           "screening/draw-individual/4.1": 10}  # not all of them have begun yet
+
+ABOUT = {   # what each folder is, in a few words (RESULTS.md has the rest)
+    "4.1": "§4.1 as reported (README, RESULTS.md)",
+    "4.2": "§4.2 as reported",
+    "4.3": "§4.3 as reported",
+}
+
+
+def flags(config: dict) -> list:
+    """The flags that turn today's defaults for `config`'s experiment into `config`."""
+    recorded = runs.complete(config)
+    exp = grasp.EXPERIMENTS[recorded["exp"]]
+    default = runs.setup_dict(grasp.Setup(
+        exp=recorded["exp"], seed=recorded["seed"], generations=exp.generations,
+        population=exp.population, parents=exp.population // 5, trials=exp.trials,
+        test_trials=exp.test_trials, steps=exp.steps, remove_at=exp.remove_at,
+        physics=exp.physics()))
+    out = []
+    for key in [k for k in default if k != "physics"] + [f"physics.{k}" for k in default["physics"]]:
+        mine = recorded["physics"].get(key[8:]) if key.startswith("physics.") else recorded.get(key)
+        theirs = default["physics"][key[8:]] if key.startswith("physics.") else default[key]
+        if key == "parents":                    # the default is a fifth of the population
+            theirs = recorded["population"] // 5
+        if key in runs.NOT_COMPARED or key == "seed" or mine == theirs:
+            continue
+        if (key, mine) in runs.SWITCHES:
+            out.append(runs.SWITCHES[(key, mine)])
+        elif key in runs.VALUED_FLAGS:
+            out.append(runs.as_flag(key, mine))
+        else:
+            out.append(f"({key} {mine!r}: no flag sets it)")
+    return out
+
+
+def line(out_dir: Path, exp_dir: Path) -> str:
+    seeds = sorted(exp_dir.glob("seed-*"), key=lambda p: int(p.name[5:]))
+    configs = [json.loads((s / "config.json").read_text()) for s in seeds]
+    done = [len(runs.read_stats(s / "stats.csv")) for s in seeds]
+    planned = [c["generations"] for c in configs]
+    first = min(c["seed"] for c in configs)
+    name = exp_dir.relative_to(ROOT / "results")
+    count = PLANNED.get(str(name), len(seeds))
+    command = (f"python grasp.py --exp {exp_dir.name} {' '.join(flags(configs[0]))} "
+               f"--seed {first} --replications {count} --out {out_dir.relative_to(ROOT)}")
+    status = ", ".join(f"{s.name} {d}/{p}" for s, d, p in zip(seeds, done, planned))
+    figures = ", ".join(f"[{p.name}]({p.relative_to(ROOT / 'results')})"
+                        for p in sorted(exp_dir.glob("*.png")))
+    about = ABOUT.get(str(name)) or (
+        "the science issue's screening (§4.1, seeds 1-10, 20 generations; RESULTS.md)"
+        if str(name).startswith("screening/") else
+        "lab scale, for ASSIGNMENTS.md's instructors" if str(name).startswith("assignments/")
+        else "a variant: the flags say what differs")
+    return f"| `{name}` | {about} | `{' '.join(command.split())}` | {status} | {figures} |"
+
+
+def main():
+    folders = [ROOT / "results" / e for e in ("4.1", "4.2", "4.3")]
+    folders += sorted(p for p in (ROOT / "results").glob("*/*/4.*") if p.is_dir())
+    rows = []
+    for exp_dir in folders:
+        if list(exp_dir.glob("seed-*/config.json")):
+            rows.append(line(exp_dir.parent, exp_dir))
+    text = """# What is in results/
+
+Written by `python studies/results_index.py` from each run's config.json and stats.csv.
+The command resumes a run that is not finished and reports one that is; it names every
+setting that differs from today's defaults (so the engine settings of runs made before
+2026-12-17 show as `--solver-iterations 50`, and the shared trial draw as `--draw shared`). Reported runs keep every
+generation's best genome (`genomes/`); a variant keeps its best as `best.npz` (and the
+genomes a study reads). The shipped controllers are `best-4.1.npz`, `best-4.2.npz`,
+`best-4.3.npz`; `studies/` holds what the scripts in the top-level `studies/` measured.
+
+| folder | what | command | generations done | figures |
+|---|---|---|---|---|
+""" + "\n".join(rows) + "\n"
+    (ROOT / "results" / "README.md").write_text(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
