@@ -2,10 +2,11 @@
 
 Read top to bottom: one trial (§3.2's four steps: sense, think, act, step) -> fitness
 (§3.2) -> the experiments of §4.1-§4.3 and their trials -> one replication's settings
-(Setup) and an individual's evaluation -> the replication loop -> the command line.
-`world.py` is the simulated world (§3.1), `network.py` the controller, `ga.py` the genetic
-algorithm, `runs.py` a run's files, `figures.py` the paper's figures. Section numbers (§)
-are the paper's; A1..A7 are the readings listed in the README where it is silent or garbled.
+(Setup) and an individual's evaluation -> the replication loop -> running an experiment
+(its plan, the pool of workers). `world.py` is the simulated world (§3.1), `network.py` the
+controller, `ga.py` the genetic algorithm, `runs.py` a run's files, `figures.py` the
+paper's figures, `cli.py` the command line. Section numbers (§) are the paper's; A1..A7 are
+the readings listed in the README where the paper is silent or garbled.
 
     python grasp.py --exp 4.1 --quick       # see evolution work in minutes
     python grasp.py --exp 4.2               # the paper's §4.2 at its scale
@@ -135,10 +136,8 @@ class Experiment:
     replications: int = 10      # §3.2
     population: int = 100       # §3.2
     test_trials: int = 100      # each generation's best is tested on these (Figures 4, 7, 10)
-    base_twist: float = Physics.base_twist  # A2, deg: where the hand starts (README: "Where
-                                # the hand starts"). 210 starts it 20 cm from §4.1's objects,
-                                # not 41, and first held grasps came far sooner there; it
-                                # would start inside 18 of §4.3's test cubes, so §4.3 keeps 195
+    base_twist: float = Physics.base_twist  # A2, deg: where the hand starts (210 for §4.1
+                                # and §4.2; RESULTS.md has why, and why §4.3 keeps 195)
 
     def physics(self) -> Physics:
         """The world this experiment runs in by default."""
@@ -295,6 +294,7 @@ def setup_from_dict(d: dict) -> Setup:
     d["physics"] = Physics(**d["physics"])
     return Setup(**d)
 
+
 # ----------------------------------------------------------------------------------------
 # One replication: evolve, test each generation's best, record (files: runs.py)
 # ----------------------------------------------------------------------------------------
@@ -397,7 +397,8 @@ def run_experiment(setups, out: Path, workers: int, fresh: bool, dask_address: s
     with evaluator(workers, dask_address) as map_fn:
         for k, (setup, folder) in enumerate(zip(setups, folders)):
             runs.prepare_folder(folder, fresh)
-            later = sum(s.generations for s in setups[k + 1:])
+            later = sum(s.generations - (0 if st is None else st[0])
+                        for s, st in zip(setups[k + 1:], starts[k + 1:]))
             run_replication(setup, folder, map_fn, later=later)
 
 
