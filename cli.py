@@ -230,13 +230,12 @@ def check_flags(args):
     if len(modes) > 1:
         raise UsageError(f"{' and '.join('--' + m for m in modes)}: one thing at a time, please")
     mode = modes[0] if modes else "run"
+    flags = {a.dest: a.option_strings[0] for a in defaults._actions if a.option_strings}
     for k in sorted(given - set(MODE_FLAGS[mode]) - {mode}):
-        flag = "--" + k.replace("_", "-")
+        flag = flags[k]                             # --no-wrist-collision for wrist_collision
         owners = [f"--{m}" if m != "run" else "a run (--exp without --replay, --plot, ...)"
                   for m, allowed in MODE_FLAGS.items() if k in allowed or k == m]
         doing = f"--{mode}" if mode != "run" else "a run"
-        flag = {"wrist_collision": "--no-wrist-collision", "near_pairs_only": "--near-self-pairs",
-                "direct_links": "--direct-links"}.get(k, flag)
         raise UsageError(f"{flag} does not apply to {doing}: it belongs to "
                          f"{' or '.join(owners)}. Nothing was run; drop {flag} or change the mode.")
     return mode

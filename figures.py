@@ -227,6 +227,12 @@ def plot(out_dir: Path, exp: str) -> Path:
         n, mean = found[1]
         ax.plot(range(len(mean)), mean, lw=2.5, color="0.45", ls="--",
                 label=f"mean of {how_many(n, every=False)} with {len(mean)} generations")
+    # The paper's own figures (§4's text), as the peaks they are: ours reach them or not.
+    ax.axhline(e.paper_best, lw=1, ls=":", color="tab:red",
+               label=f"paper: best replication up to {e.paper_best:g}%")
+    if e.paper_mean is not None:
+        ax.axhline(e.paper_mean, lw=1.5, ls="--", color="tab:red",
+                   label=f"paper: mean of 10 up to {e.paper_mean:g}%")
     length = max(len(c.success) for c in curves)
     planned = max(c.planned for c in curves)
     title = f"Figure {e.figure} (§{exp}): each generation's best on the test trials"
@@ -235,13 +241,12 @@ def plot(out_dir: Path, exp: str) -> Path:
         title += f"\n({note})"
     # The y axis starts a little below 0 so that a replication stuck at 0% shows as a line
     # of its own rather than hiding in the x axis.
-    ax.set(xlabel="generations", ylabel="% success", ylim=(-3, 101),
+    ax.set(xlabel="generations", ylabel="% success", ylim=(-3, 104),
            xlim=(0, max(planned, length) - 1), title=title)
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-    ax.legend(loc="best")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=8)
     path = out_dir / exp / f"figure-{e.figure}.png"
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")    # the legend sits below the axes
     plt.close(fig)
     return path
 

@@ -132,12 +132,20 @@ class Experiment:
     sensors: int                # contact sensors: 6 (§3.1) or 11 (§4.3)
     hidden: int                 # internal neurons: 0 (§3.2) or 4 (§4.3)
     figure: int                 # the paper's figure of test success per generation
-    paper_result: str
+    paper_best: float           # %: the paper's best replication at its peak (§4, the text)
+    paper_mean: float | None    # %: the peak of the paper's mean over its 10 replications
+                                # (the text gives none for §4.3)
     replications: int = 10      # §3.2
     population: int = 100       # §3.2
     test_trials: int = 100      # each generation's best is tested on these (Figures 4, 7, 10)
     base_twist: float = Physics.base_twist  # A2, deg: where the hand starts (210 for §4.1
                                 # and §4.2; RESULTS.md has why, and why §4.3 keeps 195)
+
+    @property
+    def paper_result(self) -> str:
+        """'best run 100%, mean of 10 up to 83.6%': the paper's figures, in words."""
+        mean = f", mean of 10 up to {self.paper_mean:g}%" if self.paper_mean is not None else ""
+        return f"best run up to {self.paper_best:g}%{mean}"
 
     def physics(self) -> Physics:
         """The world this experiment runs in by default."""
@@ -147,15 +155,15 @@ class Experiment:
 EXPERIMENTS = {
     "4.1": Experiment("4.1", "cubes (side 15-20 cm) and spheres (radius 10-15 cm)",
                       trials=20, steps=800, remove_at=700, generations=50, sensors=6,
-                      hidden=0, figure=4, paper_result="best run 100%, mean of 10 up to 83.6%",
+                      hidden=0, figure=4, paper_best=100.0, paper_mean=83.6,
                       base_twist=210.0),
     "4.2": Experiment("4.2", "bars 15 x 15 x 50 cm at any orientation",
                       trials=30, steps=1000, remove_at=900, generations=100, sensors=6,
-                      hidden=0, figure=7, paper_result="best run 97%, mean of 10 up to 76.4%",
+                      hidden=0, figure=7, paper_best=97.0, paper_mean=76.4,
                       base_twist=210.0),
     "4.3": Experiment("4.3", "20 cm cubes anywhere in x 0.75-1.25 m, z -0.5-0.5 m",
                       trials=20, steps=800, remove_at=700, generations=150, sensors=11,
-                      hidden=4, figure=10, paper_result="best run up to 89%"),
+                      hidden=4, figure=10, paper_best=89.0, paper_mean=None),
 }
 
 
@@ -387,7 +395,7 @@ def plan(setups, out: Path, workers: int, starts, dask: bool) -> str:
 def run_experiment(setups, out: Path, workers: int, fresh: bool, dask_address: str | None = None):
     folders = [out / s.exp / f"seed-{s.seed}" for s in setups]
     # Every record is checked before any work: a bad or other run's folder stops it here.
-    starts = [None if fresh else runs.read_checkpoint(folder, setup)
+    starts = [None if fresh else runs.read_checkpoint(folder, setup, note=False)
               for setup, folder in zip(setups, folders)]
     runs.say(plan(setups, out, workers, starts, dask_address is not None))
     cores = os.cpu_count() or 1

@@ -237,8 +237,8 @@ class World:
 
     def proprioception(self, angles) -> list:
         """9 joint angles, each normalised to [0, 1] over its range (§3.2)."""
-        return [min(1.0, max(0.0, (a - lo) / s))
-                for a, lo, s in zip(angles, self.lower, self.span)]
+        scaled = [(a - lo) / s for a, lo, s in zip(angles, self.lower, self.span)]
+        return [0.0 if v <= 0.0 else 1.0 if v >= 1.0 else v for v in scaled]   # clipped
 
     def touches(self, with_points: bool = False):
         """(links of the robot touching anything, finger links touching the object, points).
@@ -270,28 +270,29 @@ class World:
 
     def contact_sensors_11(self, touching, points) -> list:
         """§4.3: 3 cylinders; interior and exterior of each finger segment; 2 fingertips."""
+        cyl = [1.0 if l in touching else 0.0 for l in (CYLINDER1, CYLINDER2, PALM)]
+        finger_points = [(l, p) for l, p in points if l in FINGER_LINKS]
+        if not finger_points:                                    # the fingers touch nothing
+            return cyl + [0.0] * 8
         interior = {l: 0.0 for l in FINGER_LINKS}
         exterior = {l: 0.0 for l in FINGER_LINKS}
         tip = {PHALANX: 0.0, FINGER2: 0.0}
-        finger_points = [(l, p) for l, p in points if l in FINGER_LINKS]
-        if finger_points:
-            # Each touched segment's world-to-link transform, once; [4], [5]: the link frame's
-            # world position and orientation. (The transforms are plain maths that need no
-            # client: called directly, they skip BulletClient's lookup on every call.)
-            inverse = {}
-            for link, state in zip(FINGER_LINKS, self._link_states(self.robot, FINGER_LINKS)):
-                if any(l == link for l, _ in finger_points):
-                    inverse[link] = pybullet.invertTransform(state[4], state[5])
-            for link, pos in finger_points:
-                inv = inverse[link]
-                local = pybullet.multiplyTransforms(inv[0], inv[1], pos, (0, 0, 0, 1))[0]
-                if link in tip and local[1] >= FINGER_LENGTH - TIP_BAND:
-                    tip[link] = 1.0
-                elif local[0] * INTERIOR_SIGN[link] > 0:
-                    interior[link] = 1.0
-                else:
-                    exterior[link] = 1.0
-        cyl = [1.0 if l in touching else 0.0 for l in (CYLINDER1, CYLINDER2, PALM)]
+        # Each touched segment's world-to-link transform, once; [4], [5]: the link frame's
+        # world position and orientation. (The transforms are plain maths that need no
+        # client: called directly, they skip BulletClient's lookup on every call.)
+        touched = {l for l, _ in finger_points}
+        states = self._link_states(self.robot, FINGER_LINKS)
+        inverse = {link: pybullet.invertTransform(state[4], state[5])
+                   for link, state in zip(FINGER_LINKS, states) if link in touched}
+        for link, pos in finger_points:
+            inv = inverse[link]
+            local = pybullet.multiplyTransforms(inv[0], inv[1], pos, (0, 0, 0, 1))[0]
+            if link in tip and local[1] >= FINGER_LENGTH - TIP_BAND:
+                tip[link] = 1.0
+            elif local[0] * INTERIOR_SIGN[link] > 0:
+                interior[link] = 1.0
+            else:
+                exterior[link] = 1.0
         fingers = [v for l in FINGER_LINKS for v in (interior[l], exterior[l])]
         return cyl + fingers + [tip[PHALANX], tip[FINGER2]]
 

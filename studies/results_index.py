@@ -16,9 +16,6 @@ sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import runs  # noqa: E402
 
-PLANNED = {"screening/draw-shared/4.1": 10,     # replications a run was started for, where
-           "screening/draw-individual/4.1": 10}  # not all of them have begun yet
-
 ABOUT = {   # what each folder is, in a few words (RESULTS.md has the rest)
     "4.1": "§4.1 as reported (README, RESULTS.md)",
     "4.2": "§4.2 as reported",
@@ -59,9 +56,11 @@ def line(out_dir: Path, exp_dir: Path) -> str:
     planned = [c["generations"] for c in configs]
     first = min(c["seed"] for c in configs)
     name = exp_dir.relative_to(ROOT / "results")
-    count = PLANNED.get(str(name), len(seeds))
     command = (f"python grasp.py --exp {exp_dir.name} {' '.join(flags(configs[0]))} "
-               f"--seed {first} --replications {count} --out {out_dir.relative_to(ROOT)}")
+               f"--seed {first} --replications {len(seeds)} --out {out_dir.relative_to(ROOT)}")
+    if str(name).startswith("screening/"):   # seed by seed, every candidate in turn
+        own = [f for f in flags(configs[0]) if not f.startswith("--generations")]
+        command = f"python studies/screening.py --run (this candidate: {' '.join(own) or 'the defaults'})"
     status = ", ".join(f"{s.name} {d}/{p}" for s, d, p in zip(seeds, done, planned))
     figures = ", ".join(f"[{p.name}]({p.relative_to(ROOT / 'results')})"
                         for p in sorted(exp_dir.glob("*.png")))

@@ -346,3 +346,22 @@ def test_an_unfinished_replication_says_how_far_it_got(tmp_path):
     (folder / "config.json").write_text("{not json")
     with pytest.raises(runs.UsageError, match="config.json.*generations"):
         figures.summary(tmp_path, "4.2")
+
+
+@pytest.mark.parametrize("exp, marks", [("4.1", [100.0, 83.6]), ("4.2", [97.0, 76.4]),
+                                        ("4.3", [89.0])])
+def test_the_success_figures_mark_the_papers_numbers(tmp_path, monkeypatch, exp, marks):
+    """Figures 4, 7 and 10 draw the paper's peaks (SPEC's table) as lines to compare with."""
+    import matplotlib.axes
+    drawn, axhline = [], matplotlib.axes.Axes.axhline
+    monkeypatch.setattr(matplotlib.axes.Axes, "axhline",
+                        lambda self, y=0, *a, **k: (drawn.append((y, k.get("label"))),
+                                                    axhline(self, y, *a, **k))[1])
+    folder = tmp_path / exp / "seed-1"
+    folder.mkdir(parents=True)
+    rows = [",".join(runs.STATS_HEADER)] + [f"{g},0,0,0,{10 * g}.0,60" for g in range(3)]
+    (folder / "stats.csv").write_text("\n".join(rows) + "\n")
+    assert figures.plot(tmp_path, exp).stat().st_size > 1000
+    assert [y for y, _ in drawn] == marks
+    assert all(label.startswith("paper: ") and f"{y:g}%" in label for y, label in drawn)
+    assert grasp.EXPERIMENTS[exp].paper_result.startswith(f"best run up to {marks[0]:g}%")

@@ -148,6 +148,21 @@ def test_more_generations_continue_a_run_to_the_numbers_of_a_longer_one(done, tm
     assert snapshot(run) == before
 
 
+def test_newer_code_resuming_a_run_is_noted_once(done, tmp_path):
+    run = copy_of(done, tmp_path)
+    checkpoint = run / "4.1" / "seed-1" / "checkpoint.npz"
+    with np.load(checkpoint) as f:
+        saved = dict(f)
+    setup = json.loads(str(saved["setup"]))
+    setup["code_version"] = "0123456789ab"            # as if older code had written it
+    saved["setup"] = json.dumps(setup)
+    np.savez(checkpoint, **saved)
+    proc = cli("--exp", "4.1", *TINY, "--generations", "3", "--out", run)
+    assert proc.returncode == 0, proc.stderr
+    output = proc.stdout + proc.stderr
+    assert output.count("was started by code version 0123456789ab") == 1, output
+
+
 def test_more_workers_than_cores_is_noted(done, tmp_path):
     run = copy_of(done, tmp_path)
     proc = cli("--exp", "4.1", *TINY[:-2], "--workers", "256", "--generations", "2", "--out", run)

@@ -1,0 +1,173 @@
+"""The screening for the tapping trap (the science issue, item 2): run it, resume it, report it.
+
+Each candidate is §4.1, seeds 1-10, 20 generations, population 100, 20 trials, under the
+same engine defaults; it differs from the others only by the flags below. Run from the
+repository root:
+
+    python studies/screening.py            # the table so far (from each run's stats.csv)
+    python studies/screening.py --run      # run what is left, two runs at a time, one core
+                                           # each; Ctrl-C or `kill` stops, --run resumes
+
+--run takes the runs seed by seed, every candidate in turn (seed 1 of each, then seed 2 of
+each, ...), so that wherever a session stops the candidates have about as many seeds done
+and their table rows can be compared. Each run is an ordinary `grasp.py` run in
+results/screening/<folder>/4.1/seed-<S>/, resumed from its checkpoint; its output goes to
+results/screening/<folder>/4.1/seed-<S>.log (not kept in git).
+"""
+import argparse
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+import runs  # noqa: E402
+
+OUT = ROOT / "results" / "screening"
+SEEDS = range(1, 11)
+GENERATIONS = 20
+COMMON = ["--exp", "4.1", "--generations", str(GENERATIONS), "--population", "100",
+          "--trials", "20", "--replications", "1", "--workers", "1"]
+# name: (folder under results/screening/, the flags that make the candidate, what it is)
+CANDIDATES = {
+    "a": ("draw-shared", ["--draw", "shared"], "the reported runs' shared draw (A6 before)"),
+    "b": ("draw-individual", ["--draw", "individual"], "each individual's own trials (default)"),
+    "c": ("draw-individual-nc-steps", ["--draw", "individual", "--nc", "steps"],
+          "(b) with NC counted per step"),
+}
+GRASPING = 10.0         # % of the test trials at generation 20 that counts as grasping
+WINS_AT_LEAST = 8       # replications of 10 that must grasp for a candidate to be adopted
+BASELINE = "a"          # the rerun baseline a winner must beat on the mean
+
+
+def folder(name: str, seed: int) -> Path:
+    return OUT / CANDIDATES[name][0] / "4.1" / f"seed-{seed}"
+
+
+def done(name: str, seed: int) -> int:
+    """Generations finished (0 if the run has not begun)."""
+    return len(runs.read_stats(folder(name, seed) / "stats.csv"))
+
+
+def queue() -> list:
+    """The (candidate, seed) runs still to finish, seed by seed, every candidate in turn."""
+    return [(name, seed) for seed in SEEDS for name in CANDIDATES
+            if done(name, seed) < GENERATIONS]
+
+
+def command(name: str, seed: int) -> list:
+    return ([sys.executable, str(ROOT / "grasp.py")] + COMMON + CANDIDATES[name][1]
+            + ["--seed", str(seed), "--out", str(OUT / CANDIDATES[name][0])])
+
+
+def run(parallel: int):
+    """Keep `parallel` runs going until the queue is empty; a stop stops them all."""
+    going = {}
+
+    def stop_all(signum=None, frame=None):
+        for process in going.values():
+            process.send_signal(signal.SIGINT)      # grasp.py stops cleanly on it
+        for process in going.values():
+            process.wait()
+        sys.exit(f"stopped; {len(queue())} runs left: `python studies/screening.py --run` "
+                 f"resumes them")
+    signal.signal(signal.SIGTERM, stop_all)
+    try:
+        while True:
+            for job, process in list(going.items()):
+                if process.poll() is not None:
+                    del going[job]
+                    if process.returncode != 0:
+                        raise SystemExit(f"{job[0]} seed {job[1]} stopped with exit code "
+                                         f"{process.returncode}: see its log, "
+                                         f"{folder(*job)}.log")
+            waiting = [job for job in queue() if job not in going]
+            if not waiting and not going:
+                print("the screening is complete")
+                return
+            while waiting and len(going) < parallel:
+                job = waiting.pop(0)
+                log = folder(*job).with_suffix(".log")
+                log.parent.mkdir(parents=True, exist_ok=True)
+                print(f"starting ({job[0]}) seed {job[1]}: {' '.join(command(*job)[1:])}",
+                      flush=True)
+                with open(log, "a") as f:
+                    going[job] = subprocess.Popen(command(*job), stdout=f, stderr=subprocess.STDOUT,
+                                                  cwd=ROOT, start_new_session=True)
+            time.sleep(5)
+    except KeyboardInterrupt:
+        stop_all()
+
+
+def row(name: str, seed: int) -> tuple:
+    """(first generation whose best held a grasp in training, or None; test success at the
+    last generation run; generations run)."""
+    rows = runs.read_stats(folder(name, seed) / "stats.csv")
+    first = next((int(r[0]) for r in rows if int(r[3]) > 0), None)
+    return first, (float(rows[-1][4]) if rows else None), len(rows)
+
+
+def table() -> str:
+    """Markdown: per seed and candidate, the first grasp and the test success at the 20th
+    generation (gen 19: generations count from 0, as the logs and stats.csv do), then the
+    two totals over the seeds that have finished."""
+    names = list(CANDIDATES)
+    lines = ["| seed | " + " | ".join(f"({n}) {CANDIDATES[n][2]}" for n in names) + " |",
+             "|---|" + "---|" * len(names)]
+    for seed in SEEDS:
+        cells = []
+        for n in names:
+            first, test, ran = row(n, seed)
+            if ran == 0:
+                cells.append("")
+                continue
+            grasp = f"first grasp gen {first}" if first is not None else "no grasp"
+            if ran >= GENERATIONS:
+                cells.append(f"{grasp}; **{test:.0f}%** at gen {GENERATIONS - 1}")
+            else:
+                cells.append(f"{grasp}; {test:.0f}% at gen {ran - 1} ({ran} of {GENERATIONS} run)")
+        lines.append(f"| {seed} | " + " | ".join(cells) + " |")
+    totals = []
+    for n in names:
+        f = finals(n)
+        totals.append(f"{sum(x >= GRASPING for x in f)} of {len(f)} at >= {GRASPING:g}%; mean "
+                      f"{sum(f) / len(f):.1f}%" if f else "no seed finished")
+    lines.append(f"| totals at gen {GENERATIONS - 1} (finished seeds) | " + " | ".join(totals) + " |")
+    return "\n".join(lines)
+
+
+def finals(name: str) -> list:
+    """Test success at the 20th generation of each seed that has run it."""
+    return [row(name, seed)[1] for seed in SEEDS if row(name, seed)[2] >= GENERATIONS]
+
+
+def decision() -> str:
+    """The issue's rule (item 3): adopt a candidate only if at least 8 of its 10 replications
+    reach 10% at generation 20 and its mean there beats the baseline's; else none wins."""
+    if any(len(finals(n)) < len(SEEDS) for n in CANDIDATES):
+        left = {n: len(SEEDS) - len(finals(n)) for n in CANDIDATES}
+        return f"no decision yet: seeds still to finish {left}"
+    mean = {n: sum(finals(n)) / len(SEEDS) for n in CANDIDATES}
+    winners = [n for n in CANDIDATES if n != BASELINE and mean[n] > mean[BASELINE]
+               and sum(x >= GRASPING for x in finals(n)) >= WINS_AT_LEAST]
+    if not winners:
+        return "no candidate wins: keep the best, and say so with the table"
+    best = max(winners, key=mean.get)
+    return f"adopt ({best}) {CANDIDATES[best][2]}: mean {mean[best]:.1f}% against {mean[BASELINE]:.1f}%"
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--run", action="store_true", help="run what is left (resumes)")
+    p.add_argument("--parallel", type=int, default=2, help="runs at a time (default 2)")
+    args = p.parse_args()
+    if args.run:
+        run(args.parallel)
+    print(table())
+    print(decision())
+
+
+if __name__ == "__main__":
+    main()

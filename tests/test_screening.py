@@ -1,0 +1,61 @@
+"""studies/screening.py: the order it runs the screening in, and the table it reports."""
+import importlib.util
+import sys
+from pathlib import Path
+
+import runs
+
+ROOT = Path(__file__).resolve().parents[1]
+spec = importlib.util.spec_from_file_location("screening", ROOT / "studies" / "screening.py")
+screening = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(screening)
+
+
+def write_stats(out, name, seed, tests, grasps):
+    folder = out / screening.CANDIDATES[name][0] / "4.1" / f"seed-{seed}"
+    folder.mkdir(parents=True, exist_ok=True)
+    rows = [",".join(runs.STATS_HEADER)]
+    rows += [f"{g},{10000 * k},0,{k},{t},60" for g, (t, k) in enumerate(zip(tests, grasps))]
+    (folder / "stats.csv").write_text("\n".join(rows) + "\n")
+
+
+def test_runs_go_seed_by_seed_every_candidate_in_turn(tmp_path, monkeypatch):
+    monkeypatch.setattr(screening, "OUT", tmp_path)
+    write_stats(tmp_path, "a", 1, [0.0] * 20, [0] * 20)           # finished
+    write_stats(tmp_path, "b", 1, [0.0] * 7, [0] * 7)             # under way
+    assert screening.queue()[:4] == [("b", 1), ("c", 1), ("a", 2), ("b", 2)]
+    assert len(screening.queue()) == 10 * len(screening.CANDIDATES) - 1
+    command = screening.command("c", 3)
+    assert command[command.index("--seed") + 1] == "3" and "steps" in command
+    assert Path(command[command.index("--out") + 1]) == tmp_path / "draw-individual-nc-steps"
+
+
+def test_the_table_gives_first_grasp_final_success_and_totals(tmp_path, monkeypatch):
+    monkeypatch.setattr(screening, "OUT", tmp_path)
+    write_stats(tmp_path, "a", 1, [0.0] * 19 + [40.0], [0] * 3 + [2] * 17)
+    write_stats(tmp_path, "a", 2, [0.0] * 19 + [5.0], [0] * 20)
+    write_stats(tmp_path, "b", 1, [12.0] * 4, [0, 1, 0, 1])
+    lines = screening.table().splitlines()
+    seed1 = lines[2].split(" | ")
+    assert seed1[1] == "first grasp gen 3; **40%** at gen 19"
+    assert seed1[2] == "first grasp gen 1; 12% at gen 3 (4 of 20 run)"
+    assert lines[3].split(" | ")[1] == "no grasp; **5%** at gen 19"
+    totals = lines[-1].split(" | ")
+    assert totals[1] == "1 of 2 at >= 10%; mean 22.5%"
+    assert totals[2] == "no seed finished"
+
+
+def test_a_candidate_is_adopted_only_by_the_issues_rule(tmp_path, monkeypatch):
+    monkeypatch.setattr(screening, "OUT", tmp_path)
+    monkeypatch.setattr(screening, "SEEDS", range(1, 11))
+    assert screening.decision().startswith("no decision yet")
+    finals = {"a": [50.0] * 6 + [0.0] * 4,            # the baseline: mean 30%
+              "b": [60.0] * 7 + [0.0] * 3,            # 7 of 10 grasp: not enough
+              "c": [40.0] * 8 + [5.0] * 2}            # 8 of 10, mean 33%: adopted
+    for name, tests in finals.items():
+        for seed, test in enumerate(tests, 1):
+            write_stats(tmp_path, name, seed, [0.0] * 19 + [test], [0] * 20)
+    assert screening.decision() == ("adopt (c) (b) with NC counted per step: mean 33.0% "
+                                    "against 30.0%")
+    write_stats(tmp_path, "c", 1, [0.0] * 20, [0] * 20)          # now 7 of 10
+    assert screening.decision().startswith("no candidate wins")
