@@ -63,26 +63,22 @@ def command(name: str, seed: int) -> list:
 
 
 def run(parallel: int):
-    """Keep `parallel` runs going until the queue is empty; a stop stops them all."""
+    """Keep `parallel` runs going until the queue is empty. However it ends (done, Ctrl-C,
+    `kill`, a run that failed), the runs still going are stopped cleanly first."""
     going = {}
 
-    def stop_all(signum=None, frame=None):
-        for process in going.values():
-            process.send_signal(signal.SIGINT)      # grasp.py stops cleanly on it
-        for process in going.values():
-            process.wait()
-        sys.exit(f"stopped; {len(queue())} runs left: `python studies/screening.py --run` "
-                 f"resumes them")
-    signal.signal(signal.SIGTERM, stop_all)
+    def stopped(signum, frame):
+        raise KeyboardInterrupt                     # `kill` stops it as Ctrl-C does
+    previous = signal.signal(signal.SIGTERM, stopped)
     try:
         while True:
             for job, process in list(going.items()):
                 if process.poll() is not None:
                     del going[job]
                     if process.returncode != 0:
-                        raise SystemExit(f"{job[0]} seed {job[1]} stopped with exit code "
+                        raise SystemExit(f"({job[0]}) seed {job[1]} stopped with exit code "
                                          f"{process.returncode}: see its log, "
-                                         f"{folder(*job)}.log")
+                                         f"{folder(*job).with_suffix('.log')}")
             waiting = [job for job in queue() if job not in going]
             if not waiting and not going:
                 print("the screening is complete")
@@ -93,12 +89,20 @@ def run(parallel: int):
                 log.parent.mkdir(parents=True, exist_ok=True)
                 print(f"starting ({job[0]}) seed {job[1]}: {' '.join(command(*job)[1:])}",
                       flush=True)
-                with open(log, "a") as f:
+                with open(log, "a") as f:       # its own session: a stop reaches it from here
                     going[job] = subprocess.Popen(command(*job), stdout=f, stderr=subprocess.STDOUT,
                                                   cwd=ROOT, start_new_session=True)
             time.sleep(5)
     except KeyboardInterrupt:
-        stop_all()
+        raise SystemExit(f"stopped; {len(queue())} runs left: `python studies/screening.py "
+                         f"--run` resumes them") from None
+    finally:
+        for process in going.values():
+            if process.poll() is None:
+                process.send_signal(signal.SIGINT)  # grasp.py saves nothing half-done
+        for process in going.values():
+            process.wait()
+        signal.signal(signal.SIGTERM, previous)
 
 
 def row(name: str, seed: int) -> tuple:

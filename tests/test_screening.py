@@ -3,6 +3,8 @@ import importlib.util
 import sys
 from pathlib import Path
 
+import pytest
+
 import runs
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -59,3 +61,19 @@ def test_a_candidate_is_adopted_only_by_the_issues_rule(tmp_path, monkeypatch):
                                     "against 30.0%")
     write_stats(tmp_path, "c", 1, [0.0] * 20, [0] * 20)          # now 7 of 10
     assert screening.decision().startswith("no candidate wins")
+
+
+def test_a_failed_run_stops_the_screening_and_the_other_run_with_it(tmp_path, monkeypatch):
+    monkeypatch.setattr(screening, "OUT", tmp_path)
+    scripts = {("a", 1): "import sys; sys.exit(3)",             # fails at once
+               ("b", 1): "import time; time.sleep(120)"}        # would go on
+    monkeypatch.setattr(screening, "queue", lambda: list(scripts))
+    monkeypatch.setattr(screening, "command", lambda name, seed: [sys.executable, "-c",
+                                                                   scripts[(name, seed)]])
+    started = []
+    popen = screening.subprocess.Popen
+    monkeypatch.setattr(screening.subprocess, "Popen",
+                        lambda *a, **k: started.append(popen(*a, **k)) or started[-1])
+    with pytest.raises(SystemExit, match=r"\(a\) seed 1 stopped with exit code 3"):
+        screening.run(2)
+    assert len(started) == 2 and all(p.poll() is not None for p in started)
