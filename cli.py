@@ -91,8 +91,9 @@ def parser() -> argparse.ArgumentParser:
     g.add_argument("--elitism", action="store_true", help="keep each parent unmutated among "
                    "its children (not in the paper)")
     g.add_argument("--nc", choices=NC_READINGS, default=Setup.nc, help="A5, how NC counts "
-                   "touches: each new touch once (default), per step, or each finger segment "
-                   "once a trial")
+                   "touches: each new touch once (default), per step, each finger segment "
+                   "once a trial, or each touch after 0.1 s apart (a vibrating finger's "
+                   "re-touches are one collision)")
     g.add_argument("--draw", choices=DRAWS, default=Setup.draw, help="A6, training trials: "
                    "each individual its own random ones (default, §4.1), or one draw a "
                    "generation shared by all (this project's reading until 2026-12)")

@@ -46,6 +46,7 @@ class Outcome:
     held: bool = False          # the robot touched the object at every step after the plane went
     yaw: float = float("nan")   # object's yaw at the end, deg in [0, 180) (World.object_yaw)
     first_touch: int = -1       # the step a finger segment first touched the object (-1: never)
+    collisions: int = 0         # onsets after at least APART_STEPS apart (--nc collisions)
 
     def gp(self, judging: str) -> int:
         """GP of this trial (§3.2) as `judging` (one of GP_READINGS) reads it (A7): "end" is
@@ -55,12 +56,15 @@ class Outcome:
 
     def nc(self, counting: str) -> int:
         """NC of this trial (§3.2) as `counting` (one of NC_READINGS) reads it (A5)."""
-        return {"onsets": self.onsets, "steps": self.touches, "segments": self.segments}[counting]
+        return {"onsets": self.onsets, "steps": self.touches, "segments": self.segments,
+                "collisions": self.collisions}[counting]
 
 
 # A5: the ways of reading the paper's NC, "the number of collisions between the objects and
 # the fingers during the whole lifetime" (§3.2), that `--nc` offers.
-NC_READINGS = ("onsets", "steps", "segments")
+NC_READINGS = ("onsets", "steps", "segments", "collisions")
+APART_STEPS = 20    # --nc collisions: a touch is a new collision only after 0.1 s apart (ours;
+                    # the re-touches of vibrating fingers come sooner: RESULTS.md, A5)
 
 # A7: how the paper's "checked whether the object fell down" (§3.2) is judged, for --gp.
 GP_READINGS = ("end", "held")
@@ -77,7 +81,7 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
     filming, plotting and probes watch the trial through it instead of copying this loop."""
     world.build(trial)
     nc, onsets, before, ever, path, eleven = 0, 0, set(), set(), [], sensors == 11
-    first_touch = -1
+    first_touch, collisions, let_go = -1, 0, {}    # let_go: segment -> step it last let go
     held = world.object is not None
     for step in range(steps):
         if step == remove_at:
@@ -103,6 +107,8 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
             first_touch = step
         began = on_object - before
         onsets += len(began)
+        collisions += sum(seg not in let_go or step - let_go[seg] >= APART_STEPS for seg in began)
+        let_go.update((seg, step) for seg in before - on_object)
         ever |= began                       # a segment enters `ever` only when it begins to touch
         before = on_object
     _, on_object, _ = world.touches()                                # judged at the end
@@ -110,7 +116,7 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
     height = world.object_height()
     grasped = int(height >= GRASP_HEIGHT and bool(on_object))
     return Outcome(grasped, nc, height, onsets, path, len(ever), held, world.object_yaw(),
-                   first_touch)
+                   first_touch, collisions)
 
 
 def fitness(grasps: int, touches: int) -> int:

@@ -36,6 +36,8 @@ CANDIDATES = {
     "b": ("draw-individual", ["--draw", "individual"], "each individual's own trials (default)"),
     "c": ("draw-individual-nc-steps", ["--draw", "individual", "--nc", "steps"],
           "(b) with NC counted per step"),
+    "d": ("draw-individual-nc-collisions", ["--draw", "individual", "--nc", "collisions"],
+          "(b) with NC counting touches 0.1 s apart"),
 }
 GRASPING = 10.0         # % of the test trials at generation 20 that counts as grasping
 WINS_AT_LEAST = 8       # replications of 10 that must grasp for a candidate to be adopted

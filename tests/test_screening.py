@@ -25,7 +25,7 @@ def test_runs_go_seed_by_seed_every_candidate_in_turn(tmp_path, monkeypatch):
     monkeypatch.setattr(screening, "OUT", tmp_path)
     write_stats(tmp_path, "a", 1, [0.0] * 20, [0] * 20)           # finished
     write_stats(tmp_path, "b", 1, [0.0] * 7, [0] * 7)             # under way
-    assert screening.queue()[:4] == [("b", 1), ("c", 1), ("a", 2), ("b", 2)]
+    assert screening.queue()[:4] == [("b", 1), ("c", 1), ("d", 1), ("a", 2)]
     assert len(screening.queue()) == 10 * len(screening.CANDIDATES) - 1
     command = screening.command("c", 3)
     assert command[command.index("--seed") + 1] == "3" and "steps" in command
@@ -53,7 +53,8 @@ def test_a_candidate_is_adopted_only_by_the_issues_rule(tmp_path, monkeypatch):
     assert screening.decision().startswith("no decision yet")
     finals = {"a": [50.0] * 6 + [0.0] * 4,            # the baseline: mean 30%
               "b": [60.0] * 7 + [0.0] * 3,            # 7 of 10 grasp: not enough
-              "c": [40.0] * 8 + [5.0] * 2}            # 8 of 10, mean 33%: adopted
+              "c": [40.0] * 8 + [5.0] * 2,            # 8 of 10, mean 33%: adopted
+              "d": [35.0] * 8 + [0.0] * 2}            # 8 of 10, but mean 28%: below (a)
     for name, tests in finals.items():
         for seed, test in enumerate(tests, 1):
             write_stats(tmp_path, name, seed, [0.0] * 19 + [test], [0] * 20)

@@ -210,8 +210,32 @@ def test_nc_segments_count_each_finger_segment_once_a_trial():
     segments, again and again (9 onsets) and for hundreds of steps, yet scores 2."""
     out = scripted_cube()
     assert out.grasped and out.segments == 2 < out.onsets < out.touches
-    assert [out.nc(c) for c in grasp.NC_READINGS] == [out.onsets, out.touches, out.segments]
+    assert [out.nc(c) for c in grasp.NC_READINGS] == [out.onsets, out.touches, out.segments,
+                                                      out.collisions]
     assert grasp.run_trial(WORLD, random_controller(0), None, 50, 40).segments == 0
+
+
+def test_nc_collisions_count_a_touch_only_after_a_tenth_of_a_second_apart():
+    """--nc collisions: of the scripted grasp's onsets, those that follow the same segment's
+    letting go within APART_STEPS steps are the same collision. Counted again from the steps
+    the trial reports: every segment's first touch counts, and each later one only after 20
+    steps or more apart."""
+    on_object = []
+    w, script = world.World(world.SCRIPTED_PHYSICS), world.Keyframes(world.SCRIPTED_GRASP)
+    out = grasp.run_trial(w, script, CUBE, 800, 700,
+                          on_step=lambda step, w, i, o: on_object.append(w.touches()[1]))
+    expected = 0
+    for seg in world.FINGER_LINKS:
+        touching = [False] + [seg in s for s in on_object[:-1]]   # what step k sensed
+        run = None                                                # steps apart so far
+        for k in range(1, len(touching)):
+            if touching[k] and not touching[k - 1]:
+                expected += run is None or run >= grasp.APART_STEPS
+                run = 0
+            elif not touching[k] and run is not None:
+                run += 1
+    assert out.collisions == expected
+    assert out.segments <= out.collisions < out.onsets
 
 
 def test_first_touch_is_the_step_a_finger_first_touches_the_object():
