@@ -149,7 +149,7 @@ class Experiment:
 
     @property
     def paper_result(self) -> str:
-        """'best run 100%, mean of 10 up to 83.6%': the paper's figures, in words."""
+        """'best run up to 100%, mean of 10 up to 83.6%': the paper's figures, in words."""
         mean = f", mean of 10 up to {self.paper_mean:g}%" if self.paper_mean is not None else ""
         return f"best run up to {self.paper_best:g}%{mean}"
 
