@@ -50,7 +50,8 @@ def flags(config: dict) -> list:
 
 
 def line(out_dir: Path, exp_dir: Path) -> str:
-    seeds = sorted(exp_dir.glob("seed-*"), key=lambda p: int(p.name[5:]))
+    seeds = sorted((p for p in exp_dir.glob("seed-*") if p.is_dir()),     # not seed-1.log
+                   key=lambda p: int(p.name[5:]))
     configs = [json.loads((s / "config.json").read_text()) for s in seeds]
     done = [len(runs.read_stats(s / "stats.csv")) for s in seeds]
     planned = [c["generations"] for c in configs]
