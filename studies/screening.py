@@ -169,10 +169,15 @@ def main():
     p.add_argument("--run", action="store_true", help="run what is left (resumes)")
     p.add_argument("--parallel", type=int, default=2, help="runs at a time (default 2)")
     args = p.parse_args()
-    if args.run:
-        run(args.parallel)
-    print(table())
-    print(decision())
+    if args.parallel < 1:
+        p.error(f"--parallel: expected at least 1 run at a time, got {args.parallel}")
+    try:
+        if args.run:
+            run(args.parallel)
+        print(table())
+        print(decision())
+    except runs.UsageError as e:          # a damaged stats.csv: say which, never a traceback
+        sys.exit(f"screening.py: {e}")
 
 
 if __name__ == "__main__":

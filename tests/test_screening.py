@@ -1,5 +1,6 @@
 """studies/screening.py: the order it runs the screening in, and the table it reports."""
 import importlib.util
+import subprocess
 import sys
 from pathlib import Path
 
@@ -78,3 +79,20 @@ def test_a_failed_run_stops_the_screening_and_the_other_run_with_it(tmp_path, mo
     with pytest.raises(SystemExit, match=r"\(a\) seed 1 stopped with exit code 3"):
         screening.run(2)
     assert len(started) == 2 and all(p.poll() is not None for p in started)
+
+
+def test_a_damaged_record_is_named_not_a_traceback(tmp_path):
+    folder = tmp_path / "results" / "screening" / "draw-shared" / "4.1" / "seed-1"
+    folder.mkdir(parents=True)
+    (folder / "stats.csv").write_text(",".join(runs.STATS_HEADER) + "\n1,abc,,,\n")
+    (tmp_path / "studies").mkdir()
+    (tmp_path / "studies" / "screening.py").write_text((ROOT / "studies" / "screening.py").read_text())
+    for name in runs.SOURCES + ("runs.py",):
+        (tmp_path / name).write_bytes((ROOT / name).read_bytes())
+    proc = subprocess.run([sys.executable, str(tmp_path / "studies" / "screening.py")],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr, proc.stderr
+    assert "stats.csv" in proc.stderr and "line 2" in proc.stderr, proc.stderr
+    bad = subprocess.run([sys.executable, str(ROOT / "studies" / "screening.py"), "--parallel",
+                          "0"], capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "at least 1" in bad.stderr
