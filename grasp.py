@@ -105,12 +105,14 @@ def run_trial(world: World, controller, trial: Trial | None, steps: int, remove_
         nc += len(on_object)
         if on_object and first_touch < 0:
             first_touch = step
-        began = on_object - before
-        onsets += len(began)
-        collisions += sum(seg not in let_go or step - let_go[seg] >= APART_STEPS for seg in began)
-        let_go.update((seg, step) for seg in before - on_object)
-        ever |= began                       # a segment enters `ever` only when it begins to touch
-        before = on_object
+        if on_object != before:             # a touch began or ended (most steps: neither)
+            began = on_object - before
+            onsets += len(began)
+            collisions += sum(seg not in let_go or step - let_go[seg] >= APART_STEPS
+                              for seg in began)
+            let_go.update((seg, step) for seg in before - on_object)
+            ever |= began                   # a segment enters `ever` only when it begins to touch
+            before = on_object
     _, on_object, _ = world.touches()                                # judged at the end
     held = held and world.object_touched and remove_at < steps
     height = world.object_height()

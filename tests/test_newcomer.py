@@ -49,6 +49,18 @@ def done(tmp_path_factory):
     return out
 
 
+def refused_untouched(run: Path, args, *words):
+    """`refused`, and every file under `run` as it was."""
+    before = snapshot(run)
+    refused(cli(*args), *words)
+    assert snapshot(run) == before
+
+
+def resume(run: Path, generations: int) -> list:
+    """The command line that resumes the tiny run in `run` to `generations`."""
+    return ["--exp", "4.1", *TINY, "--generations", generations, "--out", run]
+
+
 def copy_of(done, tmp_path) -> Path:
     subprocess.run(["cp", "-r", str(done), str(tmp_path / "run")], check=True)
     return tmp_path / "run"
@@ -101,21 +113,16 @@ def test_a_damaged_stats_file_is_refused_and_left_as_it_is(done, tmp_path, damag
     run = copy_of(done, tmp_path)
     stats = run / "4.1" / "seed-1" / "stats.csv"
     stats.write_text(damage(stats.read_text()))
-    before = snapshot(run)
-    for args in (["--exp", "4.1", *TINY, "--generations", "3", "--out", run],
-                 ["--exp", "4.1", "--plot", "--out", run]):
-        refused(cli(*args), str(stats), *words)
-        assert snapshot(run) == before
+    for args in (resume(run, 3), ["--exp", "4.1", "--plot", "--out", run]):
+        refused_untouched(run, args, str(stats), *words)
 
 
 def test_stats_shorter_than_the_checkpoint_is_refused(done, tmp_path):
     run = copy_of(done, tmp_path)
     stats = run / "4.1" / "seed-1" / "stats.csv"
     stats.write_text("".join(stats.read_text().splitlines(keepends=True)[:2]))
-    before = snapshot(run)
-    refused(cli("--exp", "4.1", *TINY, "--generations", "3", "--out", run),
-            "rows for 1 generations", "checkpoint is at generation 2")
-    assert snapshot(run) == before
+    refused_untouched(run, resume(run, 3), "rows for 1 generations",
+                      "checkpoint is at generation 2")
 
 
 def test_an_edited_config_is_refused_with_the_setting_named(done, tmp_path):
@@ -124,17 +131,15 @@ def test_an_edited_config_is_refused_with_the_setting_named(done, tmp_path):
     record = json.loads(config.read_text())
     record["population"] = 10
     config.write_text(json.dumps(record, indent=2))
-    before = snapshot(run)
-    refused(cli("--exp", "4.1", *TINY, "--generations", "2", "--out", run),
-            "population: config.json 10, command 5", "config.json is the record")
-    assert snapshot(run) == before
+    refused_untouched(run, resume(run, 2), "population: config.json 10, command 5",
+                      "config.json is the record")
     config.write_text("{ not json")
-    refused(cli("--exp", "4.1", *TINY, "--generations", "2", "--out", run), "config.json is damaged")
+    refused(cli(*resume(run, 2)), "config.json is damaged")
 
 
 def test_more_generations_continue_a_run_to_the_numbers_of_a_longer_one(done, tmp_path):
     run = copy_of(done, tmp_path)
-    proc = cli("--exp", "4.1", *TINY, "--generations", "3", "--out", run)
+    proc = cli(*resume(run, 3))
     assert proc.returncode == 0, proc.stderr
     whole = tmp_path / "whole"
     assert cli("--exp", "4.1", *TINY, "--generations", "3", "--out", whole).returncode == 0
@@ -142,10 +147,8 @@ def test_more_generations_continue_a_run_to_the_numbers_of_a_longer_one(done, tm
                         (out / "4.1" / "seed-1" / "stats.csv").read_text().splitlines()]
     assert rows(run) == rows(whole) and len(rows(run)) == 4
     assert json.loads((run / "4.1" / "seed-1" / "config.json").read_text())["generations"] == 3
-    before = snapshot(run)
-    refused(cli("--exp", "4.1", *TINY, "--generations", "1", "--out", run),
-            "generations: config.json 3, command 1", "not cut short")
-    assert snapshot(run) == before
+    refused_untouched(run, resume(run, 1), "generations: config.json 3, command 1",
+                      "not cut short")
 
 
 def test_newer_code_resuming_a_run_is_noted_once(done, tmp_path):
@@ -157,7 +160,7 @@ def test_newer_code_resuming_a_run_is_noted_once(done, tmp_path):
     setup["code_version"] = "0123456789ab"            # as if older code had written it
     saved["setup"] = json.dumps(setup)
     np.savez(checkpoint, **saved)
-    proc = cli("--exp", "4.1", *TINY, "--generations", "3", "--out", run)
+    proc = cli(*resume(run, 3))
     assert proc.returncode == 0, proc.stderr
     output = proc.stdout + proc.stderr
     assert output.count("was started by code version 0123456789ab") == 1, output
