@@ -13,6 +13,11 @@ each, ...), so that wherever a session stops the candidates have about as many s
 and their table rows can be compared. Each run is an ordinary `grasp.py` run in
 results/screening/<folder>/4.1/seed-<S>/, resumed from its checkpoint; its output goes to
 results/screening/<folder>/4.1/seed-<S>.log (not kept in git).
+
+A candidate is dropped as soon as the rule cannot adopt it whatever its other seeds do: once
+3 of its seeds have finished below 10% at generation 20, 8 of 10 can no longer grasp. Its
+other seeds are not run (a run of it still going is stopped), and once every candidate but
+the baseline is dropped the screening is decided and the baseline stops too.
 """
 import argparse
 import signal
@@ -53,10 +58,21 @@ def done(name: str, seed: int) -> int:
     return len(runs.read_stats(folder(name, seed) / "stats.csv"))
 
 
+def dropped(name: str) -> bool:
+    """True once the rule can no longer adopt the candidate: more of its seeds have finished
+    below GRASPING than the rule allows. The baseline is never dropped: it is what a
+    candidate is measured against."""
+    failed = sum(x < GRASPING for x in finals(name))
+    return name != BASELINE and failed > len(SEEDS) - WINS_AT_LEAST
+
+
 def queue() -> list:
-    """The (candidate, seed) runs still to finish, seed by seed, every candidate in turn."""
-    return [(name, seed) for seed in SEEDS for name in CANDIDATES
-            if done(name, seed) < GENERATIONS]
+    """The (candidate, seed) runs still to finish, seed by seed, every candidate in turn,
+    leaving out the dropped candidates; empty once only the baseline is left."""
+    alive = [name for name in CANDIDATES if not dropped(name)]
+    if alive == [BASELINE]:
+        return []
+    return [(name, seed) for seed in SEEDS for name in alive if done(name, seed) < GENERATIONS]
 
 
 def command(name: str, seed: int) -> list:
@@ -74,14 +90,22 @@ def run(parallel: int):
     previous = signal.signal(signal.SIGTERM, stopped)
     try:
         while True:
+            left = queue()
             for job, process in list(going.items()):
-                if process.poll() is not None:
+                if process.poll() is None and job not in left and done(*job) < GENERATIONS:
+                    print(f"stopping ({job[0]}) seed {job[1]}: "
+                          + (f"the rule can no longer adopt ({job[0]})" if dropped(job[0])
+                             else "the screening is decided"), flush=True)
+                    process.send_signal(signal.SIGINT)
+                    process.wait()
+                    del going[job]
+                elif process.poll() is not None:
                     del going[job]
                     if process.returncode != 0:
                         raise SystemExit(f"({job[0]}) seed {job[1]} stopped with exit code "
                                          f"{process.returncode}: see its log, "
                                          f"{folder(*job).with_suffix('.log')}")
-            waiting = [job for job in queue() if job not in going]
+            waiting = [job for job in left if job not in going]
             if not waiting and not going:
                 print("the screening is complete")
                 return
@@ -138,8 +162,9 @@ def table() -> str:
     totals = []
     for n in names:
         f = finals(n)
-        totals.append(f"{sum(x >= GRASPING for x in f)} of {len(f)} at >= {GRASPING:g}%; mean "
-                      f"{sum(f) / len(f):.1f}%" if f else "no seed finished")
+        total = (f"{sum(x >= GRASPING for x in f)} of {len(f)} at >= {GRASPING:g}%; mean "
+                 f"{sum(f) / len(f):.1f}%" if f else "no seed finished")
+        totals.append(total + ("; dropped: the rule can no longer adopt it" if dropped(n) else ""))
     lines.append(f"| totals at gen {GENERATIONS - 1} (finished seeds) | " + " | ".join(totals) + " |")
     return "\n".join(lines)
 
@@ -152,11 +177,15 @@ def finals(name: str) -> list:
 def decision() -> str:
     """The issue's rule (item 3): adopt a candidate only if at least 8 of its 10 replications
     reach 10% at generation 20 and its mean there beats the baseline's; else none wins."""
-    if any(len(finals(n)) < len(SEEDS) for n in CANDIDATES):
-        left = {n: len(SEEDS) - len(finals(n)) for n in CANDIDATES}
+    alive = [n for n in CANDIDATES if not dropped(n)]
+    if alive == [BASELINE]:
+        return ("no candidate wins: each had 3 or more seeds below "
+                f"{GRASPING:g}% at generation {GENERATIONS}; keep the best, and say so with the table")
+    if any(len(finals(n)) < len(SEEDS) for n in alive):
+        left = {n: len(SEEDS) - len(finals(n)) for n in alive}
         return f"no decision yet: seeds still to finish {left}"
-    mean = {n: sum(finals(n)) / len(SEEDS) for n in CANDIDATES}
-    winners = [n for n in CANDIDATES if n != BASELINE and mean[n] > mean[BASELINE]
+    mean = {n: sum(finals(n)) / len(SEEDS) for n in alive}
+    winners = [n for n in alive if n != BASELINE and mean[n] > mean[BASELINE]
                and sum(x >= GRASPING for x in finals(n)) >= WINS_AT_LEAST]
     if not winners:
         return "no candidate wins: keep the best, and say so with the table"

@@ -96,3 +96,40 @@ def test_a_damaged_record_is_named_not_a_traceback(tmp_path):
     bad = subprocess.run([sys.executable, str(ROOT / "studies" / "screening.py"), "--parallel",
                           "0"], capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "at least 1" in bad.stderr
+
+
+def test_a_candidate_the_rule_can_no_longer_adopt_is_dropped(tmp_path, monkeypatch):
+    monkeypatch.setattr(screening, "OUT", tmp_path)
+    for seed in (1, 2):                                   # two failures: 8 of 10 still possible
+        write_stats(tmp_path, "c", seed, [5.0] * 20, [0] * 20)
+        write_stats(tmp_path, "a", seed, [5.0] * 20, [0] * 20)
+    write_stats(tmp_path, "c", 3, [9.0] * 19, [0] * 19)   # unfinished: not a failure yet
+    assert not screening.dropped("c") and ("c", 3) in screening.queue()
+    write_stats(tmp_path, "c", 3, [9.0] * 20, [0] * 20)   # the third failure
+    write_stats(tmp_path, "a", 3, [9.0] * 20, [0] * 20)
+    assert screening.dropped("c") and not screening.dropped("a")     # the baseline stays
+    assert [job for job in screening.queue() if job[0] == "c"] == []
+    assert ("a", 4) in screening.queue() and ("b", 1) in screening.queue()
+    assert "dropped" in screening.table().splitlines()[-1].split(" | ")[3]
+    assert screening.decision().startswith("no decision yet")
+    for name in ("b", "d"):
+        for seed in (1, 2, 3):
+            write_stats(tmp_path, name, seed, [0.0] * 20, [0] * 20)
+    assert screening.queue() == []                        # only the baseline is left: decided
+    assert screening.decision().startswith("no candidate wins")
+
+
+def test_a_run_of_a_dropped_candidate_is_stopped(tmp_path, monkeypatch):
+    monkeypatch.setattr(screening, "OUT", tmp_path)
+    jobs = [("c", 3)]
+    monkeypatch.setattr(screening, "queue", lambda: list(jobs))
+    monkeypatch.setattr(screening, "command", lambda name, seed: [
+        sys.executable, "-c", "import time; time.sleep(120)"])
+    started = []
+    popen = screening.subprocess.Popen
+    monkeypatch.setattr(screening.subprocess, "Popen",
+                        lambda *a, **k: started.append(popen(*a, **k)) or started[-1])
+    sleep = screening.time.sleep
+    monkeypatch.setattr(screening.time, "sleep", lambda s: jobs.clear() or sleep(0.1))
+    screening.run(2)                                      # (c) drops out once it has started
+    assert len(started) == 1 and started[0].returncode is not None
