@@ -176,6 +176,10 @@ def how_many(n: int, every: bool) -> str:
     return f"{'all' if every and n > 1 else 'the'} {n} replication{'s' * (n != 1)}"
 
 
+REACHED = (10, 50)   # % of the test trials: a replication that grasps, and one that grasps well
+                     # (the science issue's goal: 9 of 10 §4.1 replications at 50% or more)
+
+
 def summary(out_dir: Path, exp: str) -> str:
     """The figures the paper reports (§4: the best replication's best, and the best of the
     mean over replications), for the README's table, one line per replication."""
@@ -188,6 +192,9 @@ def summary(out_dir: Path, exp: str) -> str:
                      f"{max(success):.0f}% (generation {gens[int(np.argmax(success))]}), last "
                      f"{len(last)} {min(last):.0f}-{max(last):.0f}% (mean {np.mean(last):.1f}%), "
                      f"mean over all {np.mean(success):.1f}%")
+    reached = [sum(max(c.success) >= level for c in curves) for level in REACHED]
+    lines.append("replications whose best reached " + ", ".join(
+        f"{level:g}%: {k} of {len(curves)}" for level, k in zip(REACHED, reached)))
     for k, (n, mean) in enumerate(means(curves)):
         lines.append(f"mean of {how_many(n, every=k == 0)} over "
                      f"{'their' if n != 1 else 'its'} first {len(mean)} generations: up to "

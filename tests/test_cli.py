@@ -311,6 +311,7 @@ def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furt
     assert [line.split(":")[0] for line in lines[:3]] == ["seed-1", "seed-2", "seed-10"]
     assert lines[0] == ("seed-1: 4 generations in 4 min, best 40% (generation 2), "
                         "last 4 0-40% (mean 17.5%), mean over all 17.5%")
+    assert lines[3] == "replications whose best reached 10%: 3 of 3, 50%: 1 of 3"
     assert lines[-2] == ("mean of all 3 replications over their first 2 generations: up to "
                          "30.0% (generation 0), 30.0% at the last")
     assert lines[-1] == ("mean of the 2 replications over their first 4 generations: up to "
@@ -320,10 +321,10 @@ def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furt
     assert figures.summary(tmp_path, "4.1").splitlines()[-1] == (
         "mean of both replications over their first 4 generations: up to 30.0% "
         "(generation 2), 20.0% at the last")
-    assert len(figures.summary(tmp_path, "4.1").splitlines()) == 3
+    assert len(figures.summary(tmp_path, "4.1").splitlines()) == 4
     write(3, [0, 0, 0, 0, 80, 90])       # one ran further: its line is its own, no mean of 1
     lines = figures.summary(tmp_path, "4.1").splitlines()
-    assert len(lines) == 4 and lines[-1].startswith("mean of all 3 replications over their "
+    assert len(lines) == 5 and lines[-1].startswith("mean of all 3 replications over their "
                                                     "first 4 generations")
 
 
