@@ -193,6 +193,20 @@ def decision() -> str:
     return f"adopt ({best}) {CANDIDATES[best][2]}: mean {mean[best]:.1f}% against {mean[BASELINE]:.1f}%"
 
 
+def left(parallel: int = 2) -> str:
+    """What is left to run, and how long that is at the pace of the generations run so far
+    (stats.csv's seconds column, each measured on one core with the other one busy too)."""
+    jobs = queue()
+    generations = sum(GENERATIONS - done(*job) for job in jobs)
+    seconds = [float(r[5]) for n in CANDIDATES for seed in SEEDS
+               for r in runs.read_stats(folder(n, seed) / "stats.csv")]
+    if not jobs or not seconds:
+        return f"left: {len(jobs)} runs"
+    hours = generations * sum(seconds) / len(seconds) / parallel / 3600
+    return (f"left: {len(jobs)} runs, {generations} generations; at {sum(seconds) / len(seconds):.0f} s "
+            f"a generation (the mean so far), about {hours:.0f} h with {parallel} at a time")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--run", action="store_true", help="run what is left (resumes)")
@@ -205,6 +219,7 @@ def main():
             run(args.parallel)
         print(table())
         print(decision())
+        print(left(args.parallel))
     except runs.UsageError as e:          # a damaged stats.csv: say which, never a traceback
         sys.exit(f"screening.py: {e}")
 

@@ -133,3 +133,15 @@ def test_a_run_of_a_dropped_candidate_is_stopped(tmp_path, monkeypatch):
     monkeypatch.setattr(screening.time, "sleep", lambda s: jobs.clear() or sleep(0.1))
     screening.run(2)                                      # (c) drops out once it has started
     assert len(started) == 1 and started[0].returncode is not None
+
+
+def test_what_is_left_is_timed_at_the_pace_so_far(tmp_path, monkeypatch):
+    monkeypatch.setattr(screening, "OUT", tmp_path)
+    assert screening.left() == f"left: {10 * len(screening.CANDIDATES)} runs"
+    write_stats(tmp_path, "a", 1, [0.0] * 20, [0] * 20)         # 60 s a generation
+    write_stats(tmp_path, "b", 1, [0.0] * 5, [0] * 5)
+    runs_left = 10 * len(screening.CANDIDATES) - 1
+    generations = runs_left * 20 - 5
+    assert screening.left(2) == (f"left: {runs_left} runs, {generations} generations; at 60 s "
+                                 f"a generation (the mean so far), about "
+                                 f"{generations * 60 / 2 / 3600:.0f} h with 2 at a time")
