@@ -90,9 +90,9 @@ def run(parallel: int):
     previous = signal.signal(signal.SIGTERM, stopped)
     try:
         while True:
-            left = queue()
+            to_run = queue()
             for job, process in list(going.items()):
-                if process.poll() is None and job not in left and done(*job) < GENERATIONS:
+                if process.poll() is None and job not in to_run and done(*job) < GENERATIONS:
                     print(f"stopping ({job[0]}) seed {job[1]}: "
                           + (f"the rule can no longer adopt ({job[0]})" if dropped(job[0])
                              else "the screening is decided"), flush=True)
@@ -105,7 +105,7 @@ def run(parallel: int):
                         raise SystemExit(f"({job[0]}) seed {job[1]} stopped with exit code "
                                          f"{process.returncode}: see its log, "
                                          f"{folder(*job).with_suffix('.log')}")
-            waiting = [job for job in left if job not in going]
+            waiting = [job for job in to_run if job not in going]
             if not waiting and not going:
                 print("the screening is complete")
                 return
@@ -179,11 +179,11 @@ def decision() -> str:
     reach 10% at generation 20 and its mean there beats the baseline's; else none wins."""
     alive = [n for n in CANDIDATES if not dropped(n)]
     if alive == [BASELINE]:
-        return ("no candidate wins: each had 3 or more seeds below "
+        return (f"no candidate wins: each had {len(SEEDS) - WINS_AT_LEAST + 1} or more seeds below "
                 f"{GRASPING:g}% at generation {GENERATIONS}; keep the best, and say so with the table")
     if any(len(finals(n)) < len(SEEDS) for n in alive):
-        left = {n: len(SEEDS) - len(finals(n)) for n in alive}
-        return f"no decision yet: seeds still to finish {left}"
+        unfinished = {n: len(SEEDS) - len(finals(n)) for n in alive}
+        return f"no decision yet: seeds still to finish {unfinished}"
     mean = {n: sum(finals(n)) / len(SEEDS) for n in alive}
     winners = [n for n in alive if n != BASELINE and mean[n] > mean[BASELINE]
                and sum(x >= GRASPING for x in finals(n)) >= WINS_AT_LEAST]
