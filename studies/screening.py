@@ -179,8 +179,9 @@ def decision() -> str:
     reach 10% at generation 20 and its mean there beats the baseline's; else none wins."""
     alive = [n for n in CANDIDATES if not dropped(n)]
     if alive == [BASELINE]:
-        return (f"no candidate wins: each had {len(SEEDS) - WINS_AT_LEAST + 1} or more seeds below "
-                f"{GRASPING:g}% at generation {GENERATIONS}; keep the best, and say so with the table")
+        return (f"no candidate wins: each had {len(SEEDS) - WINS_AT_LEAST + 1} or more seeds "
+                f"below {GRASPING:g}% at gen {GENERATIONS - 1} (the {GENERATIONS}th); keep the "
+                f"best, and say so with the table")
     if any(len(finals(n)) < len(SEEDS) for n in alive):
         unfinished = {n: len(SEEDS) - len(finals(n)) for n in alive}
         return f"no decision yet: seeds still to finish {unfinished}"
