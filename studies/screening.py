@@ -171,7 +171,8 @@ def table() -> str:
 
 def finals(name: str) -> list:
     """Test success at the 20th generation of each seed that has run it."""
-    return [row(name, seed)[1] for seed in SEEDS if row(name, seed)[2] >= GENERATIONS]
+    rows = [row(name, seed) for seed in SEEDS]
+    return [test for first, test, ran in rows if ran >= GENERATIONS]
 
 
 def decision() -> str:
