@@ -181,8 +181,7 @@ def decision() -> str:
     alive = [n for n in CANDIDATES if not dropped(n)]
     if alive == [BASELINE]:
         return (f"no candidate wins: each had {len(SEEDS) - WINS_AT_LEAST + 1} or more seeds "
-                f"below {GRASPING:g}% at gen {GENERATIONS - 1} (the {GENERATIONS}th); keep the "
-                f"best, and say so with the table")
+                f"below {GRASPING:g}% at gen {GENERATIONS - 1} (the {GENERATIONS}th); {best()}")
     if any(len(finals(n)) < len(SEEDS) for n in alive):
         unfinished = {n: len(SEEDS) - len(finals(n)) for n in alive}
         return f"no decision yet: seeds still to finish {unfinished}"
@@ -190,9 +189,29 @@ def decision() -> str:
     winners = [n for n in alive if n != BASELINE and mean[n] > mean[BASELINE]
                and sum(x >= GRASPING for x in finals(n)) >= WINS_AT_LEAST]
     if not winners:
-        return "no candidate wins: keep the best, and say so with the table"
-    best = max(winners, key=mean.get)
-    return f"adopt ({best}) {CANDIDATES[best][2]}: mean {mean[best]:.1f}% against {mean[BASELINE]:.1f}%"
+        return f"no candidate wins: {best()}"
+    winner = max(winners, key=mean.get)
+    return f"adopt ({winner}) {CANDIDATES[winner][2]}: mean {mean[winner]:.1f}% against {mean[BASELINE]:.1f}%"
+
+
+def best() -> str:
+    """The candidate to keep when none wins (item 3): the most replications at >= GRASPING,
+    then the higher mean, over the seeds that every candidate finished, so that a dropped
+    candidate is compared on the seeds it ran. A tie keeps the earlier candidate: the
+    baseline first."""
+    common = [seed for seed in SEEDS
+              if all(done(n, seed) >= GENERATIONS for n in CANDIDATES)]
+    if not common:
+        return "no seed that every candidate finished, so no best yet"
+    scores = {}
+    for n in CANDIDATES:
+        tests = [row(n, seed)[1] for seed in common]
+        scores[n] = (sum(x >= GRASPING for x in tests), sum(tests) / len(tests))
+    keep = max(CANDIDATES, key=lambda n: scores[n])    # max keeps the first of equals
+    return (f"keep the best, ({keep}) {CANDIDATES[keep][2]}: on seeds "
+            f"{', '.join(map(str, common))} (those every candidate finished) "
+            + ", ".join(f"({n}) {k} of {len(common)} at >= {GRASPING:g}%, mean {m:.1f}%"
+                        for n, (k, m) in scores.items()))
 
 
 def left(parallel: int = 2) -> str:

@@ -119,6 +119,29 @@ def test_a_candidate_the_rule_can_no_longer_adopt_is_dropped(tmp_path, monkeypat
     assert screening.decision().startswith("no candidate wins")
 
 
+def test_when_none_wins_the_best_is_named_on_the_seeds_all_finished(tmp_path, monkeypatch):
+    monkeypatch.setattr(screening, "OUT", tmp_path)
+    assert screening.best() == "no seed that every candidate finished, so no best yet"
+    finals = {"a": [40.0, 0.0, 5.0, 90.0],      # 1 of 3 (seed 4 is (a)'s alone: not compared)
+              "b": [60.0, 0.0, 0.0],            # 1 of 3 grasps, though its mean is the highest
+              "c": [20.0, 10.0, 0.0],           # 2 of 3, mean 10%
+              "d": [30.0, 0.0, 10.0]}           # 2 of 3, mean 13.3%: the best
+    for name, tests in finals.items():
+        for seed, test in enumerate(tests, 1):
+            write_stats(tmp_path, name, seed, [0.0] * 19 + [test], [0] * 20)
+    write_stats(tmp_path, "b", 4, [50.0] * 12, [0] * 12)          # unfinished: not compared
+    assert screening.best() == (
+        "keep the best, (d) (b) with NC counting touches 0.1 s apart: on seeds 1, 2, 3 (those "
+        "every candidate finished) (a) 1 of 3 at >= 10%, mean 15.0%, (b) 1 of 3 at >= 10%, "
+        "mean 20.0%, (c) 2 of 3 at >= 10%, mean 10.0%, (d) 2 of 3 at >= 10%, mean 13.3%")
+    write_stats(tmp_path, "a", 2, [0.0] * 19 + [10.0], [0] * 20)   # 2 of 3, mean 18.3%: kept
+    assert screening.best().startswith("keep the best, (a) ")
+    for name in ("b", "c", "d"):                          # all but the baseline dropped
+        write_stats(tmp_path, name, 4, [0.0] * 20, [0] * 20)
+        write_stats(tmp_path, name, 5, [0.0] * 20, [0] * 20)
+    assert screening.decision().endswith(screening.best())
+
+
 def test_a_run_of_a_dropped_candidate_is_stopped(tmp_path, monkeypatch):
     monkeypatch.setattr(screening, "OUT", tmp_path)
     jobs = [("c", 3)]
