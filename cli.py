@@ -95,8 +95,8 @@ def parser() -> argparse.ArgumentParser:
                    "once a trial, or each touch after 0.1 s apart (a vibrating finger's "
                    "re-touches are one collision)")
     g.add_argument("--draw", choices=DRAWS, default=Setup.draw, help="A6, training trials: "
-                   "each individual its own random ones (default, §4.1), or one draw a "
-                   "generation shared by all (this project's reading until 2026-12)")
+                   "one random draw a generation shared by all (default), or each "
+                   "individual its own (screened: grasped in fewer seeds, RESULTS.md)")
     g.add_argument("--gp", choices=GP_READINGS, default=Setup.gp, help="A7, when a trial counts "
                    "as grasped: the paper's test at the last step and held by the robot at every "
                    "step after the plane went (default), or the paper's test alone")

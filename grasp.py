@@ -198,10 +198,11 @@ def draw_trials(section: str, rng: np.random.Generator, n: int) -> list:
 
 TEST_SEED = 2004    # the 100 test trials: the same for every generation and replication (A6)
 
-# A6: how an individual's training trials are drawn, for --draw. "individual": each
-# individual meets trials of its own, from a stream of (seed, generation, its index), as
-# §4.1's "randomly chosen in each trial" reads; "shared": one draw a generation for all.
-DRAWS = ("individual", "shared")
+# A6: how an individual's training trials are drawn, for --draw (§4.1: "randomly chosen in
+# each trial" reads either way). "shared": one draw a generation for all, the default, kept
+# by the science issue's screening; "individual": each individual meets trials of its own,
+# from a stream of (seed, generation, its index), which grasped in fewer seeds (RESULTS.md).
+DRAWS = ("shared", "individual")
 
 
 def training_trials(setup, generation: int, individual: int) -> tuple:
@@ -243,7 +244,7 @@ class Setup:
     nc: str = "onsets"          # A5: NC counts each new touch of a finger segment ("onsets"),
                                 # finger segments on the object every step ("steps") or once a
                                 # trial ("segments")
-    draw: str = "individual"    # A6: trials of its own for each individual, or "shared"
+    draw: str = "shared"        # A6: one draw of trials a generation for all, or "individual"
     gp: str = "held"            # A7: GP needs the object held after the plane went ("held"),
                                 # or only §3.2's test at the last step ("end")
 

@@ -37,8 +37,8 @@ COMMON = ["--exp", "4.1", "--generations", str(GENERATIONS), "--population", "10
           "--trials", "20", "--replications", "1", "--workers", "1"]
 # name: (folder under results/screening/, the flags that make the candidate, what it is)
 CANDIDATES = {
-    "a": ("draw-shared", ["--draw", "shared"], "the reported runs' shared draw (A6 before)"),
-    "b": ("draw-individual", ["--draw", "individual"], "each individual's own trials (default)"),
+    "a": ("draw-shared", ["--draw", "shared"], "one shared draw a generation (the baseline)"),
+    "b": ("draw-individual", ["--draw", "individual"], "each individual's own trials"),
     "c": ("draw-individual-nc-steps", ["--draw", "individual", "--nc", "steps"],
           "(b) with NC counted per step"),
     "d": ("draw-individual-nc-collisions", ["--draw", "individual", "--nc", "collisions"],
