@@ -481,7 +481,9 @@ def runs_in(folder: Path, exp: str | None) -> tuple:
 
 def overlay(folders, exp: str | None, out_png: Path) -> Path:
     """The curves of several runs in one figure: per folder, its replications faintly and
-    their mean thick, labelled by the folder, so that a variant meets its baseline."""
+    their mean thick, labelled by the folder, so that a variant meets its baseline. Where
+    some replications ran further, the mean of those that got furthest goes on dashed (as
+    in Figure 4), so that one replication just begun does not cut a folder's curve short."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -494,9 +496,14 @@ def overlay(folders, exp: str | None, out_png: Path) -> Path:
         colour = f"C{k % 10}"
         for c in curves:
             ax.plot(c.generations, c.success, lw=0.5, color=colour, alpha=0.35)
-        n, mean = means(curves)[0]
+        found = means(curves)
+        n, mean = found[0]
         ax.plot(range(len(mean)), mean, lw=2.5, color=colour,
                 label=f"{folder} (mean of {n}, up to {mean.max():.1f}%)")
+        if len(found) > 1:
+            n, mean = found[1]
+            ax.plot(range(len(mean)), mean, lw=2.5, color=colour, ls="--",
+                    label=f"  the {n} with {len(mean)} generations, up to {mean.max():.1f}%")
     if len(exps) > 1:
         raise UsageError(f"--plot: these folders hold different experiments ({', '.join(sorted(exps))})")
     ax.set(xlabel="generations", ylabel="% success", ylim=(-3, 101),

@@ -297,6 +297,27 @@ def test_the_code_version_is_the_code_that_was_imported(monkeypatch):
     assert runs.code_version() == version
 
 
+def test_the_overlay_shows_a_folders_longer_mean_when_one_replication_has_just_begun(
+        tmp_path, monkeypatch):
+    import matplotlib.axes
+    for name, lengths in (("base", (4, 4, 1)), ("variant", (4, 4))):
+        for seed, n in enumerate(lengths, 1):
+            folder = tmp_path / name / "4.1" / f"seed-{seed}"
+            folder.mkdir(parents=True)
+            rows = [",".join(runs.STATS_HEADER)]
+            rows += [f"{g},0,0,0,{10 * g + seed},60" for g in range(n)]
+            (folder / "stats.csv").write_text("\n".join(rows) + "\n")
+            (folder / "config.json").write_text(json.dumps({"exp": "4.1", "generations": 4}))
+    labels, plot = [], matplotlib.axes.Axes.plot
+    monkeypatch.setattr(matplotlib.axes.Axes, "plot", lambda self, x, y, *a, **k: (
+        labels.append((k.get("label"), list(y))), plot(self, x, y, *a, **k))[1])
+    figures.overlay([tmp_path / "base", tmp_path / "variant"], "4.1", tmp_path / "o.png")
+    means = [(label, y) for label, y in labels if label]
+    assert means == [(f"{tmp_path / 'base'} (mean of 3, up to 2.0%)", [2.0]),
+                     ("  the 2 with 4 generations, up to 31.5%", [1.5, 11.5, 21.5, 31.5]),
+                     (f"{tmp_path / 'variant'} (mean of 2, up to 31.5%)", [1.5, 11.5, 21.5, 31.5])]
+
+
 def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furthest(tmp_path):
     def write(seed, success):
         folder = tmp_path / "4.1" / f"seed-{seed}"
