@@ -62,7 +62,7 @@ def dropped(name: str) -> bool:
     """True once the rule can no longer adopt the candidate: more of its seeds have finished
     below GRASPING than the rule allows. The baseline is never dropped: it is what a
     candidate is measured against."""
-    failed = sum(x < GRASPING for x in finals(name))
+    failed = len(finals(name)) - grasping(finals(name))
     return name != BASELINE and failed > len(SEEDS) - WINS_AT_LEAST
 
 
@@ -162,11 +162,16 @@ def table() -> str:
     totals = []
     for n in names:
         f = finals(n)
-        total = (f"{sum(x >= GRASPING for x in f)} of {len(f)} at >= {GRASPING:g}%; mean "
+        total = (f"{grasping(f)} of {len(f)} at >= {GRASPING:g}%; mean "
                  f"{sum(f) / len(f):.1f}%" if f else "no seed finished")
         totals.append(total + ("; dropped: the rule can no longer adopt it" if dropped(n) else ""))
     lines.append(f"| totals at gen {GENERATIONS - 1} (finished seeds) | " + " | ".join(totals) + " |")
     return "\n".join(lines)
+
+
+def grasping(tests: list) -> int:
+    """How many of these test successes (%, at generation 20) count as grasping."""
+    return sum(x >= GRASPING for x in tests)
 
 
 def finals(name: str) -> list:
@@ -187,7 +192,7 @@ def decision() -> str:
         return f"no decision yet: seeds still to finish {unfinished}"
     mean = {n: sum(finals(n)) / len(SEEDS) for n in alive}
     winners = [n for n in alive if n != BASELINE and mean[n] > mean[BASELINE]
-               and sum(x >= GRASPING for x in finals(n)) >= WINS_AT_LEAST]
+               and grasping(finals(n)) >= WINS_AT_LEAST]
     if not winners:
         return f"no candidate wins: {best()}"
     winner = max(winners, key=mean.get)
@@ -206,7 +211,7 @@ def best() -> str:
     scores = {}
     for n in CANDIDATES:
         tests = [row(n, seed)[1] for seed in common]
-        scores[n] = (sum(x >= GRASPING for x in tests), sum(tests) / len(tests))
+        scores[n] = (grasping(tests), sum(tests) / len(tests))
     keep = max(CANDIDATES, key=lambda n: scores[n])    # max keeps the first of equals
     return (f"keep the best, ({keep}) {CANDIDATES[keep][2]}: on seeds "
             f"{', '.join(map(str, common))} (those every candidate finished) "
