@@ -133,8 +133,9 @@ def run(parallel: int):
 
 def row(name: str, seed: int) -> tuple:
     """(first generation whose best held a grasp in training, or None; test success at the
-    last generation run; generations run)."""
-    rows = runs.read_stats(folder(name, seed) / "stats.csv")
+    last generation run; generations run), over the first GENERATIONS only: a run continued
+    past them (the §4.1 rerun resumes these folders to 50) is still judged at generation 20."""
+    rows = runs.read_stats(folder(name, seed) / "stats.csv")[:GENERATIONS]
     first = next((int(r[0]) for r in rows if int(r[3]) > 0), None)
     return first, (float(rows[-1][4]) if rows else None), len(rows)
 
@@ -225,7 +226,7 @@ def left(parallel: int = 2) -> str:
     jobs = queue()
     generations = sum(GENERATIONS - done(*job) for job in jobs)
     seconds = [float(r[5]) for n in CANDIDATES for seed in SEEDS
-               for r in runs.read_stats(folder(n, seed) / "stats.csv")]
+               for r in runs.read_stats(folder(n, seed) / "stats.csv")[:GENERATIONS]]
     if not jobs or not seconds:
         return f"left: {len(jobs)} runs"
     hours = generations * sum(seconds) / len(seconds) / parallel / 3600

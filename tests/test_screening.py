@@ -48,6 +48,15 @@ def test_the_table_gives_first_grasp_final_success_and_totals(tmp_path, monkeypa
     assert totals[2] == "no seed finished"
 
 
+def test_a_run_continued_past_generation_20_is_judged_at_generation_20(tmp_path, monkeypatch):
+    monkeypatch.setattr(screening, "OUT", tmp_path)
+    tests = [0.0] * 19 + [5.0] + [80.0] * 30          # the §4.1 rerun took it on to 50
+    write_stats(tmp_path, "a", 1, tests, [0] * 19 + [1] * 31)
+    assert screening.row("a", 1) == (19, 5.0, 20)
+    assert screening.finals("a") == [5.0]
+    assert screening.table().splitlines()[2].split(" | ")[1] == "first grasp gen 19; **5%** at gen 19"
+
+
 def test_a_candidate_is_adopted_only_by_the_issues_rule(tmp_path, monkeypatch):
     monkeypatch.setattr(screening, "OUT", tmp_path)
     monkeypatch.setattr(screening, "SEEDS", range(1, 11))
