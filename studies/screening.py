@@ -201,23 +201,35 @@ def decision() -> str:
 
 
 def best() -> str:
-    """The candidate to keep when none wins (item 3): the most replications at >= GRASPING,
-    then the higher mean, over the seeds that every candidate finished, so that a dropped
-    candidate is compared on the seeds it ran. A tie keeps the earlier candidate: the
-    baseline first."""
-    common = [seed for seed in SEEDS
-              if all(done(n, seed) >= GENERATIONS for n in CANDIDATES)]
-    if not common:
+    """The candidate to keep when none wins (item 3), so that each comparison is on seeds that
+    both sides finished: first on the seeds every candidate finished, those with the most
+    replications at >= GRASPING stay; then the same again on the seeds those finished, which
+    are more once the others were dropped; until one is left, or those left finished no more
+    seeds than the round just done, when the higher mean decides. A tie keeps the earlier
+    candidate: the baseline first."""
+    def finished(names):
+        return [seed for seed in SEEDS if all(done(n, seed) >= GENERATIONS for n in names)]
+    names, said = list(CANDIDATES), []
+    seeds = finished(names)
+    if not seeds:
         return "no seed that every candidate finished, so no best yet"
-    scores = {}
-    for n in CANDIDATES:
-        tests = [row(n, seed)[1] for seed in common]
-        scores[n] = (grasping(tests), sum(tests) / len(tests))
-    keep = max(CANDIDATES, key=lambda n: scores[n])    # max keeps the first of equals
-    return (f"keep the best, ({keep}) {CANDIDATES[keep][2]}: on seeds "
-            f"{', '.join(map(str, common))} (those every candidate finished) "
-            + ", ".join(f"({n}) {k} of {len(common)} at >= {GRASPING:g}%, mean {m:.1f}%"
+    while True:
+        scores = {}
+        for n in names:
+            tests = [row(n, seed)[1] for seed in seeds]
+            scores[n] = (grasping(tests), sum(tests) / len(tests))
+        said.append(f"on seeds {', '.join(map(str, seeds))} (those "
+                    + ("every candidate" if len(names) == len(CANDIDATES)
+                       else ", ".join(f"({n})" for n in names))
+                    + " finished) " + ", ".join(
+                        f"({n}) {k} of {len(seeds)} at >= {GRASPING:g}%, mean {m:.1f}%"
                         for n, (k, m) in scores.items()))
+        most = max(k for k, m in scores.values())
+        stay = [n for n in names if scores[n][0] == most]
+        if len(stay) == 1 or finished(stay) == seeds:
+            keep = max(stay, key=lambda n: scores[n])   # max keeps the first of equals
+            return f"keep the best, ({keep}) {CANDIDATES[keep][2]}: " + "; then ".join(said)
+        names, seeds = stay, finished(stay)
 
 
 def left(parallel: int = 2) -> str:

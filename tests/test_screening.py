@@ -151,6 +151,21 @@ def test_when_none_wins_the_best_is_named_on_the_seeds_all_finished(tmp_path, mo
     assert screening.decision().endswith(screening.best())
 
 
+def test_the_ones_left_are_then_compared_on_the_further_seeds_they_ran(tmp_path, monkeypatch):
+    monkeypatch.setattr(screening, "OUT", tmp_path)
+    finals = {"a": [40.0, 0.0, 30.0, 20.0, 15.0],     # on seeds 1-3: 2 of 3, as (c)
+              "b": [0.0, 0.0, 50.0],                  # 1 of 3: out in the first round
+              "c": [90.0, 0.0, 80.0, 0.0, 0.0],       # its mean leads on 1-3, not on 1-5
+              "d": [0.0, 20.0, 0.0]}
+    for name, tests in finals.items():
+        for seed, test in enumerate(tests, 1):
+            write_stats(tmp_path, name, seed, [0.0] * 19 + [test], [0] * 20)
+    said = screening.best()
+    assert said.startswith("keep the best, (a) ")
+    assert said.endswith("then on seeds 1, 2, 3, 4, 5 (those (a), (c) finished) "
+                         "(a) 4 of 5 at >= 10%, mean 21.0%, (c) 2 of 5 at >= 10%, mean 34.0%")
+
+
 def test_a_run_of_a_dropped_candidate_is_stopped(tmp_path, monkeypatch):
     monkeypatch.setattr(screening, "OUT", tmp_path)
     jobs = [("c", 3)]
