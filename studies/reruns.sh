@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The science issue's reruns of the paper under today's defaults (item 4), one after another
+# on both cores. Each resumes from its checkpoint, so the same command carries on where the
+# last session stopped, and a finished experiment is only reported again.
+#
+#   nohup bash studies/reruns.sh >> results/reruns.log 2>&1 &     # start or resume
+#   pkill -INT -f "grasp.py --exp"                                  # stop: the last finished
+#                                                                   # generation is kept
+#
+# §4.1 continues the screening's baseline (a), the shared draw, from its generation 20 to the
+# paper's 50 (its first 20 generations are the screening's table). §4.2 and §4.3 run 5
+# replications each this round (the issue's minimum; 10 is the goal). The folders move to
+# results/4.1-4.3 once they are finished (results/README.md lists them until then).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PYTHON=${PYTHON:-python}
+
+"$PYTHON" grasp.py --exp 4.1 --replications 10 --generations 50 --workers 2 --out results/screening/draw-shared
+"$PYTHON" grasp.py --exp 4.2 --replications 5 --workers 2 --out results/rerun
+"$PYTHON" grasp.py --exp 4.3 --replications 5 --workers 2 --out results/rerun
