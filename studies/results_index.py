@@ -20,7 +20,12 @@ ABOUT = {   # what each folder is, in a few words (RESULTS.md has the rest)
     "4.1": "§4.1 as reported (README, RESULTS.md)",
     "4.2": "§4.2 as reported",
     "4.3": "§4.3 as reported",
+    "screening/draw-shared/4.1": "the screening's baseline (a), continued to 50 generations: "
+                                 "the §4.1 rerun (RESULTS.md)",
+    "rerun/4.2": "the §4.2 rerun under today's defaults, 5 replications (RESULTS.md)",
+    "rerun/4.3": "the §4.3 rerun under today's defaults, 5 replications (RESULTS.md)",
 }
+RERUNS = ("screening/draw-shared/4.1", "rerun/4.2", "rerun/4.3")   # studies/reruns.sh's folders
 
 
 def flags(config: dict) -> list:
@@ -62,6 +67,8 @@ def line(out_dir: Path, exp_dir: Path) -> str:
     if str(name).startswith("screening/"):   # seed by seed, every candidate in turn
         own = [f for f in flags(configs[0]) if not f.startswith("--generations")]
         command = f"python studies/screening.py --run (this candidate: {' '.join(own) or 'the defaults'})"
+    if str(name) in RERUNS:                 # one after another, each resumed
+        command = "bash studies/reruns.sh"
     status = ", ".join(f"{s.name} {d}/{p}" for s, d, p in zip(seeds, done, planned))
     figures = ", ".join(f"[{p.name}]({p.relative_to(ROOT / 'results')})"
                         for p in sorted(exp_dir.glob("*.png")))
@@ -75,6 +82,7 @@ def line(out_dir: Path, exp_dir: Path) -> str:
 
 def main():
     folders = [ROOT / "results" / e for e in ("4.1", "4.2", "4.3")]
+    folders += sorted(p for p in (ROOT / "results").glob("*/4.*") if p.is_dir())   # rerun/
     folders += sorted(p for p in (ROOT / "results").glob("*/*/4.*") if p.is_dir())
     rows = []
     for exp_dir in folders:
