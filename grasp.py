@@ -375,9 +375,10 @@ def _run_replication(setup: Setup, folder: Path, map_fn, log, later: int):
 # ----------------------------------------------------------------------------------------
 # Running an experiment: the plan, the replications, the pool of workers (flags: cli.py)
 # ----------------------------------------------------------------------------------------
-# Steps a second one worker evaluates for a population like an evolving one (python
-# benchmark.py, part 3, 2026-12-17, 2-core machine): only for the plan's rough estimate.
-STEPS_PER_SECOND = 5000
+# Steps a second one worker evaluates at the paper's scale, for the plan's rough estimate only:
+# the §4.1 screening and rerun on this 2-core machine (stats.csv's seconds, 2026-12-17/18)
+# took a median 230 s a generation on one worker (the other core busy too), 107 s on two.
+STEPS_PER_SECOND = 7500
 
 
 def plan(setups, out: Path, workers: int, starts, dask: bool) -> str:
