@@ -1,4 +1,5 @@
-"""A §4.1 controller (seed 2's generation 14 at base twist 210, 93% of §4.1's test trials,
+"""A §4.1 controller (seed 2's generation 14 at base twist 210, of the runs reported until
+2026-12-18 with 50 solver iterations, 93% of §4.1's test trials,
 shipped until generation 15 beat it) on §4.2's 100 test bars, 1000 steps with the plane
 removed after 900 as §4.2 runs them. Not a §4.2 result: a probe of how far a
 cube-and-sphere grasp carries over to bars, and how it turns them.
@@ -19,7 +20,7 @@ from world import World, half_turn  # noqa: E402
 
 
 def main():
-    genome, saved = runs.load_genome(HERE.parent / "results" / "4.1" /
+    genome, saved = runs.load_genome(HERE.parent / "results/variants/solver-iterations-50/4.1" /
                                       "seed-2" / "genomes" / "gen-0014.npz")
     setup = grasp.setup_from_dict(saved)
     bars = grasp.EXPERIMENTS["4.2"]

@@ -4,7 +4,8 @@ science issue: a best-of-many figure on one test set is biased upward). Writes
 results/studies/fresh_trials.csv, which tests/test_shipped.py checks. Run from the
 repository root (a few minutes on one core):
 
-    python studies/fresh_trials.py
+    python studies/fresh_trials.py          # all three
+    python studies/fresh_trials.py 4.1      # one controller's row again, the others kept
 """
 import csv
 import sys
@@ -19,9 +20,20 @@ import runs  # noqa: E402
 SEEDS = (12345, 777)        # the fresh draws: 100 trials each, never seen in evolution
 
 
-def main():
+CSV = ROOT / "results" / "studies" / "fresh_trials.csv"
+
+
+def main(exps):
+    unknown = sorted(set(exps) - set(grasp.EXPERIMENTS))
+    if unknown:
+        raise SystemExit(f"unknown experiment {', '.join(unknown)}: expected any of "
+                         f"{', '.join(grasp.EXPERIMENTS)}")
+    kept = {row["exp"]: row for row in csv.DictReader(open(CSV))} if CSV.exists() else {}
     rows = []
-    for exp in ("4.1", "4.2", "4.3"):
+    for exp in grasp.EXPERIMENTS:
+        if exp not in exps and exp in kept:
+            rows.append(kept[exp])
+            continue
         genome, saved = runs.load_genome(ROOT / "results" / f"best-{exp}.npz")
         setup = grasp.setup_from_dict(saved)
         fixed = sum(map(partial(grasp.test_one, genome=genome, setup=setup), range(100)))
@@ -31,11 +43,11 @@ def main():
                                                   seed=seed), range(100)))
         rows.append(row)
         print(row, flush=True)
-    with open(ROOT / "results" / "studies" / "fresh_trials.csv", "w", newline="") as f:
+    with open(CSV, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
 
 
 if __name__ == "__main__":
-    main()
+    main(sys.argv[1:] or list(grasp.EXPERIMENTS))

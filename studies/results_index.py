@@ -17,15 +17,17 @@ import grasp  # noqa: E402
 import runs  # noqa: E402
 
 ABOUT = {   # what each folder is, in a few words (RESULTS.md has the rest)
-    "4.1": "§4.1 as reported (README, RESULTS.md)",
-    "4.2": "§4.2 as reported",
-    "4.3": "§4.3 as reported",
-    "screening/draw-shared/4.1": "the screening's baseline (a), continued to 50 generations: "
-                                 "the §4.1 rerun (RESULTS.md)",
-    "rerun/4.2": "the §4.2 rerun under today's defaults, 5 replications (RESULTS.md)",
-    "rerun/4.3": "the §4.3 rerun under today's defaults, 5 replications (RESULTS.md)",
+    "4.1": "§4.1 as reported, under today's defaults (README, RESULTS.md); its generations "
+           "0-19 are the screening's baseline (a)",
+    "4.2": "§4.2 rerun under today's defaults, 5 replications (RESULTS.md)",
+    "4.3": "§4.3 rerun under today's defaults, 5 replications (RESULTS.md)",
+    "variants/solver-iterations-50/4.1": "§4.1 as reported until 2026-12-18 (50 solver iterations)",
+    "variants/solver-iterations-50/4.2": "§4.2 as reported until its rerun finishes "
+                                         "(50 solver iterations)",
+    "variants/solver-iterations-50/4.3": "§4.3 as reported until its rerun finishes "
+                                         "(50 solver iterations)",
 }
-RERUNS = ("screening/draw-shared/4.1", "rerun/4.2", "rerun/4.3")   # studies/reruns.sh's folders
+RERUNS = ("4.1", "4.2", "4.3")          # studies/reruns.sh's folders
 
 
 def flags(config: dict) -> list:

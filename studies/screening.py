@@ -12,7 +12,9 @@ repository root:
 each, ...), so that wherever a session stops the candidates have about as many seeds done
 and their table rows can be compared. Each run is an ordinary `grasp.py` run in
 results/screening/<folder>/4.1/seed-<S>/, resumed from its checkpoint; its output goes to
-results/screening/<folder>/4.1/seed-<S>.log (not kept in git).
+results/screening/<folder>/4.1/seed-<S>.log (not kept in git). The baseline's ten runs were
+continued to the paper's 50 generations and became the reported §4.1 runs, so (a) is read
+from results/4.1/ (at generation 20, as the others).
 
 A candidate is dropped as soon as the rule cannot adopt it whatever its other seeds do: once
 3 of its seeds have finished below 10% at generation 20, 8 of 10 can no longer grasp. Its
@@ -30,18 +32,19 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 import runs  # noqa: E402
 
-OUT = ROOT / "results" / "screening"
+OUT = ROOT / "results"
 SEEDS = range(1, 11)
 GENERATIONS = 20
 COMMON = ["--exp", "4.1", "--generations", str(GENERATIONS), "--population", "100",
           "--trials", "20", "--replications", "1", "--workers", "1"]
-# name: (folder under results/screening/, the flags that make the candidate, what it is)
+# name: (its --out folder under results/, the flags that make the candidate, what it is);
+# (a)'s is results/ itself: its runs, continued, are results/4.1/ (studies/reruns.sh)
 CANDIDATES = {
-    "a": ("draw-shared", ["--draw", "shared"], "one shared draw a generation (the baseline)"),
-    "b": ("draw-individual", ["--draw", "individual"], "each individual's own trials"),
-    "c": ("draw-individual-nc-steps", ["--draw", "individual", "--nc", "steps"],
+    "a": (".", ["--draw", "shared"], "one shared draw a generation (the baseline)"),
+    "b": ("screening/draw-individual", ["--draw", "individual"], "each individual's own trials"),
+    "c": ("screening/draw-individual-nc-steps", ["--draw", "individual", "--nc", "steps"],
           "(b) with NC counted per step"),
-    "d": ("draw-individual-nc-collisions", ["--draw", "individual", "--nc", "collisions"],
+    "d": ("screening/draw-individual-nc-collisions", ["--draw", "individual", "--nc", "collisions"],
           "(b) with NC counting touches 0.1 s apart"),
 }
 GRASPING = 10.0         # % of the test trials at generation 20 that counts as grasping

@@ -30,7 +30,7 @@ def test_runs_go_seed_by_seed_every_candidate_in_turn(tmp_path, monkeypatch):
     assert len(screening.queue()) == 10 * len(screening.CANDIDATES) - 1
     command = screening.command("c", 3)
     assert command[command.index("--seed") + 1] == "3" and "steps" in command
-    assert Path(command[command.index("--out") + 1]) == tmp_path / "draw-individual-nc-steps"
+    assert Path(command[command.index("--out") + 1]) == tmp_path / "screening" / "draw-individual-nc-steps"
 
 
 def test_the_table_gives_first_grasp_final_success_and_totals(tmp_path, monkeypatch):
@@ -91,7 +91,7 @@ def test_a_failed_run_stops_the_screening_and_the_other_run_with_it(tmp_path, mo
 
 
 def test_a_damaged_record_is_named_not_a_traceback(tmp_path):
-    folder = tmp_path / "results" / "screening" / "draw-shared" / "4.1" / "seed-1"
+    folder = tmp_path / "results" / "4.1" / "seed-1"        # (a), the baseline
     folder.mkdir(parents=True)
     (folder / "stats.csv").write_text(",".join(runs.STATS_HEADER) + "\n1,abc,,,\n")
     (tmp_path / "studies").mkdir()
