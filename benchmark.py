@@ -9,8 +9,9 @@ Everything is measured in one run, so compare the ratios, not the figures of two
 2. the trial loop against physics alone (the same motor commands replayed) for §4.1 and
    §4.3, and one network step in NumPy against plain Python lists;
 3. whole evaluations with 1 and 2 worker processes, before and now, on 16 genomes from the
-   §4.1 runs reported until 2026-12-18 (early and evolved alike, as a population is), and the seconds a
-   paper-scale §4.1 generation (100 x 20 trials + 100 test trials of 800 steps) would take.
+   §4.1 runs reported until 2026-12-18 (early and evolved alike, as a population is), and the
+   seconds a paper-scale §4.1 generation (100 x 20 trials + 100 test trials of 800 steps)
+   would take.
 
     python benchmark.py            # about 6 minutes on 2 cores
 """
@@ -210,7 +211,8 @@ def list_network(arch, params):
 def population_like(n):
     """`n` genomes from the §4.1 runs reported until 2026-12-18 (50 solver iterations):
     generations 0-30 of four replications."""
-    paths = sorted((ROOT / "results/variants/solver-iterations-50/4.1").glob("seed-[1269]/genomes/gen-00[0-3]0.npz"))
+    folder = ROOT / "results/variants/solver-iterations-50/4.1"
+    paths = sorted(folder.glob("seed-[1269]/genomes/gen-00[0-3]0.npz"))
     return [runs.load_genome(p)[0] for p in paths][:n]
 
 

@@ -1,8 +1,8 @@
 """A §4.1 controller (seed 2's generation 14 at base twist 210, of the runs reported until
-2026-12-18 with 50 solver iterations, 93% of §4.1's test trials,
-shipped until generation 15 beat it) on §4.2's 100 test bars, 1000 steps with the plane
-removed after 900 as §4.2 runs them. Not a §4.2 result: a probe of how far a
-cube-and-sphere grasp carries over to bars, and how it turns them.
+2026-12-18 with 50 solver iterations, 93% of §4.1's test trials, shipped until generation 15
+beat it) on §4.2's 100 test bars, 1000 steps with the plane removed after 900 as §4.2 runs
+them. Not a §4.2 result: a probe of how far a cube-and-sphere grasp carries over to bars, and
+how it turns them.
 
     python studies/bars_by_41.py      # writes bars_by_41.csv and .png in results/studies/
 """

@@ -2,10 +2,11 @@
 
 Under `--nc onsets` (A5's default) every time a finger segment begins to touch the object
 pays 1. This script replays the best genomes of the §4.1 runs reported until 2026-12-18
-(results/variants/solver-iterations-50/4.1/, 50 solver iterations), the four replications that never grasp at their last generation and some that do, on 10 of the
-test trials, in the world each was evolved in, and sorts every onset by how long the
-segment had been apart from the object before it: its first touch of the trial, or a
-re-touch after 1-5, 6-19 or at least 20 steps (0.1 s, grasp.APART_STEPS). It writes
+(results/variants/solver-iterations-50/4.1/, 50 solver iterations), the four replications
+that never grasp at their last generation and some that do, on 10 of the test trials, in the
+world each was evolved in, and sorts every onset by how long the segment had been apart from
+the object before it: its first touch of the trial, or a re-touch after 1-5, 6-19 or at
+least 20 steps (0.1 s, grasp.APART_STEPS). It writes
 results/studies/chatter.csv and prints the rows. Run from the repository root:
 python studies/chatter.py (about a minute on one core).
 """
@@ -27,7 +28,8 @@ TRIALS = grasp.test_trials("4.1", 100)[::10]        # 5 cubes, 5 spheres
 
 
 def onsets_by_gap(seed: int, generation: int) -> dict:
-    path = ROOT / "results/variants/solver-iterations-50/4.1" / f"seed-{seed}" / "genomes" / f"gen-{generation:04d}.npz"
+    path = (ROOT / "results/variants/solver-iterations-50/4.1" / f"seed-{seed}" / "genomes"
+            / f"gen-{generation:04d}.npz")
     genome, saved = runs.load_genome(path)
     setup = grasp.setup_from_dict(saved)
     world, net = world_for(setup.physics), grasp.controller_for(setup, genome)

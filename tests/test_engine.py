@@ -8,8 +8,9 @@ option world.Physics.near_pairs_only narrows), measured, not assumed:
 - a resting object sinks no further into the plane, a grasped one no further into the fingers
   (within 1 mm);
 - the §4.1 controller shipped until 2026-12-18 (seed 2's generation 48, evolved under the old
-  settings) loses no more than 3 of its test trials under the new ones (evolved controllers are brittle to any change of physics, so
-  this is a reading, held to the same band as the scripted grasps).
+  settings) loses no more than 3 of its test trials under the new ones (evolved controllers
+  are brittle to any change of physics, so this is a reading, held to the same band as the
+  scripted grasps).
 
 A trial under the defaults is bit-identical whatever ran before it: tests/test_world.py.
 """
@@ -121,8 +122,9 @@ def test_a_grasped_object_sinks_no_further_into_the_fingers():
     assert abs(new - old) <= 1e-3, f"{new * 1000:.2f} mm now, {old * 1000:.2f} before"
 
 
-EVOLVED_BEFORE = (Path(__file__).resolve().parents[1] / "results/variants/solver-iterations-50/4.1"
-                  / "seed-2" / "genomes" / "gen-0048.npz")     # the §4.1 controller shipped until 2026-12-18
+# the §4.1 controller shipped until 2026-12-18, evolved under the old settings
+EVOLVED_BEFORE = (Path(__file__).resolve().parents[1] / "results/variants/solver-iterations-50"
+                  / "4.1" / "seed-2" / "genomes" / "gen-0048.npz")
 
 
 def test_the_41_controller_evolved_before_loses_no_more_than_the_band():

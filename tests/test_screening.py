@@ -30,7 +30,8 @@ def test_runs_go_seed_by_seed_every_candidate_in_turn(tmp_path, monkeypatch):
     assert len(screening.queue()) == 10 * len(screening.CANDIDATES) - 1
     command = screening.command("c", 3)
     assert command[command.index("--seed") + 1] == "3" and "steps" in command
-    assert Path(command[command.index("--out") + 1]) == tmp_path / "screening" / "draw-individual-nc-steps"
+    out = Path(command[command.index("--out") + 1])
+    assert out == tmp_path / "screening" / "draw-individual-nc-steps"
 
 
 def test_the_table_gives_first_grasp_final_success_and_totals(tmp_path, monkeypatch):
