@@ -4,14 +4,15 @@ For the last generation's best of each replication of results/4.1/ that ends wit
 grasp (seeds 3, 5 and 8), replayed on every fifth test trial (10 cubes, 10 spheres) in the
 world it was evolved in: how many touch onsets it makes (what NC pays it, A5), how many of
 the three finger segments ever touch the object, how high the object gets while a finger
-touches it before the plane goes (it rests at y = 0.075-0.15 m: half its side or its
-radius), and how many trials §3.2's end test would count as a grasp. Writes
+touches it before the plane goes (its centre rests at y = 0.075-0.15 m: half a cube's side
+of 15-20 cm or a sphere's radius of 10-15 cm, §4.1), and how many trials §3.2's end test would count as a grasp. Writes
 results/studies/failing_41.csv and prints it. Run from the repository root (about a minute
 on one core):
 
     python studies/failing_41.py
 """
 import csv
+import statistics
 import sys
 from pathlib import Path
 
@@ -59,7 +60,7 @@ def main():
         mine = [r for r in rows if r["seed"] == seed]
         onsets = sorted(r["onsets"] for r in mine)
         print(f"seed {seed}: onsets {onsets[0]}-{onsets[-1]} a trial (median "
-              f"{(onsets[9] + onsets[10]) / 2:g}), one segment in "
+              f"{statistics.median(onsets):g}), one segment in "
               f"{sum(r['segments'] == 1 for r in mine)} of {len(mine)}, object touched at most "
               f"{max(r['highest_touched_y'] for r in mine):.2f} m high, end test "
               f"{sum(r['end_test'] for r in mine)} of {len(mine)}")

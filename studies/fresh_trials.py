@@ -28,7 +28,10 @@ def main(exps):
     if unknown:
         raise SystemExit(f"unknown experiment {', '.join(unknown)}: expected any of "
                          f"{', '.join(grasp.EXPERIMENTS)}")
-    kept = {row["exp"]: row for row in csv.DictReader(open(CSV))} if CSV.exists() else {}
+    kept = {}
+    if CSV.exists():
+        with open(CSV, newline="") as f:
+            kept = {row["exp"]: row for row in csv.DictReader(f)}
     rows = []
     for exp in grasp.EXPERIMENTS:
         if exp not in exps and exp in kept:
