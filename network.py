@@ -9,6 +9,7 @@ Python lists (`python benchmark.py` measures both; numpy 2.4, Python 3.11).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,10 +18,23 @@ WEIGHT_RANGE = (-10.0, 10.0)   # weights and biases (§3.2; A4: the text reads "
 TAU_RANGE = (0.0, 1.0)         # time constants of the leaky internal neurons (§4.3, Eq. 1)
 
 
-def logistic(a):
+def logistic(a) -> list:
     """§3.2: neurons are updated with the logistic function. Net inputs are bounded by the
-    weight range (|a| <= 10 x (inputs + 1) < 700), so exp never overflows."""
-    return 1.0 / (1.0 + np.exp(-a))
+    weight range (|a| <= 10 x (inputs + 1) < 700).
+
+    math.exp (the C library's), not np.exp: on CPUs with AVX-512, NumPy's exp is a SIMD
+    version whose last bit differs from the C library's in about 1 value in 20, and the
+    trials that follow diverge, so a run resumed on such a machine would not continue the
+    numbers it started with. Elsewhere np.exp is the C library's, so the runs made before
+    this change are unchanged (RESULTS.md, "Same numbers on any machine")."""
+    return [_logistic(x) for x in a.tolist()]
+
+
+def _logistic(x: float) -> float:
+    try:
+        return 1.0 / (1.0 + math.exp(-x))
+    except OverflowError:       # exp(-x) > 1.8e308, out of the weight range: 0, as with NumPy
+        return 0.0
 
 
 @dataclass(frozen=True)
@@ -97,14 +111,14 @@ class Network:
         if s.shape != (self.arch.n_inputs,):
             raise ValueError(f"expected {self.arch.n_inputs} sensor values, got {s.size}")
         if self.arch.n_hidden == 0:                                  # §3.2, Figure 2
-            return logistic(self.w_out @ s + self.b_out).tolist()
+            return logistic(self.w_out @ s + self.b_out)
         # §4.3, Equation 1: A_j = b_j + sum_i w_ij O_i over the sensors and the internal
         # neurons' previous outputs; O_j = tau_j O_j(t-1) + (1 - tau_j) logistic(A_j).
         a = self.b_hid + self.w_hid @ np.concatenate((s, self.hidden))
-        self.hidden = self.tau * self.hidden + self.keep * logistic(a)
+        self.hidden = self.tau * self.hidden + self.keep * np.array(logistic(a))
         a = self.b_out + self.w_out @ self.hidden                    # then the motors
         if self.w_direct is not None:
             a = a + self.w_direct @ s
-        return logistic(a).tolist()
+        return logistic(a)
 
     __call__ = step

@@ -1,6 +1,10 @@
 """The world of §3.1-§3.2: joint limits, sensors, motors, the trial, determinism."""
 import functools
 import math
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pybullet
@@ -141,6 +145,38 @@ def test_a_trial_does_not_depend_on_what_ran_before():
     assert first.path == again.path                              # bit-identical, every step
     fresh = grasp.run_trial(world.World(), random_controller(5), a, 300, 250, record_path=True)
     assert fresh.path == first.path
+
+
+# 300 steps of the shipped §4.1 controller on its first test trial (the palm's path) and
+# 200 steps of a random §4.3 network, printed in full.
+ON_THIS_CPU = """
+import numpy as np
+import grasp, network, runs
+from world import world_for
+genome, saved = runs.load_genome("results/best-4.1.npz")
+setup = grasp.setup_from_dict(saved)
+trial = grasp.test_trials("4.1", 1)[0]
+out = grasp.run_trial(world_for(setup.physics), grasp.controller_for(setup, genome), trial,
+                      300, 250, record_path=True)
+rng = np.random.default_rng(0)
+net = network.Network(network.RECURRENT, [rng.uniform(*r) for r in network.RECURRENT.ranges()])
+print(out.path, [net.step(rng.random(20)) for _ in range(200)])
+"""
+
+
+def test_the_numbers_do_not_depend_on_the_simd_code_numpy_picks_for_this_cpu():
+    """Same seed, same numbers on any machine: NumPy runs SIMD code chosen by the CPU (with
+    AVX-512, an exp that differs from the C library's in the last bit), so a controller and
+    a trial must give the same numbers with that code switched off (NPY_DISABLE_CPU_FEATURES)."""
+    found = np.show_config(mode="dicts")["SIMD Extensions"]["found"]
+    if not found:
+        pytest.skip("NumPy runs only its baseline code on this CPU: nothing to switch off")
+
+    def run(disabled):
+        env = dict(os.environ, NPY_DISABLE_CPU_FEATURES=disabled)
+        return subprocess.run([sys.executable, "-c", ON_THIS_CPU], env=env, text=True, check=True,
+                              capture_output=True, cwd=Path(__file__).resolve().parents[1]).stdout
+    assert run("") == run(" ".join(found)), f"the numbers change with NumPy's {found} code"
 
 
 @given(st.integers(0, 1000), st.integers(0, 9999))
