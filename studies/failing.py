@@ -1,14 +1,14 @@
 """What do the replications that never grasp do at the end? (RESULTS.md, §4.1 and §4.2)
 
-For the last generation's best of each replication that ends without a grasp (the seeds in
-FAILING), replayed on every fifth of the experiment's test trials in the world it was
-evolved in: how many touch onsets it makes (what NC pays it, A5), how many of the three
-finger segments ever touch the object, how high the object's centre gets while a finger
-touches it before the plane goes, and how many trials §3.2's end test would count as a
-grasp. Resting on the plane, the centre is at y = 0.075-0.15 m for §4.1 (half a cube's side
-of 15-20 cm, or a sphere's radius of 10-15 cm) and 0.075-0.25 m for §4.2's 15 x 15 x 50 cm
-bar (lying flat or standing on end). Writes results/studies/failing_41.csv (or _42) and
-prints a line a seed. Run from the repository root (about a minute on one core a seed):
+For the last generation's best of each finished replication under results/<EXP>/ that holds
+none of its test trials at the end, replayed on every fifth of the experiment's test trials
+in the world it was evolved in: how many touch onsets it makes (what NC pays it, A5), how
+many of the three finger segments ever touch the object, how high the object's centre gets
+while a finger touches it before the plane goes, and how many trials §3.2's end test would
+count as a grasp. Resting on the plane, the centre is at y = 0.075-0.15 m for §4.1 (half a
+cube's side of 15-20 cm, or a sphere's radius of 10-15 cm) and 0.075-0.25 m for §4.2's 15 x
+15 x 50 cm bar (lying flat or standing on end). Writes results/studies/failing_41.csv (or
+_42) and prints a line a seed. Run from the repository root (under a minute on one core):
 
     python studies/failing.py 4.1
     python studies/failing.py 4.2
@@ -20,18 +20,23 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+import figures  # noqa: E402
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from world import world_for  # noqa: E402
 
-# experiment: (its last generation, the seeds of results/<exp> with no grasp there; RESULTS.md)
-FAILING = {"4.1": (49, (3, 5, 8)),
-           "4.2": (99, (1,))}
+EXPERIMENTS = ("4.1", "4.2")    # §4.3's 11 sensors and moving cube would need their own columns
 
 
-def replay(exp: str, seed: int) -> list:
+def failing(exp: str) -> list:
+    """(seed, last generation) of each finished replication whose last best holds no test trial."""
+    return [(int(r.name.removeprefix("seed-")), r.planned - 1)
+            for r in figures.replications(ROOT / "results", exp)
+            if len(r.success) == r.planned and r.success[-1] == 0]
+
+
+def replay(exp: str, seed: int, last: int) -> list:
     """One row per trial of `seed`'s last-generation best."""
-    last, _ = FAILING[exp]
     genome, saved = runs.load_genome(ROOT / "results" / exp / f"seed-{seed}" / "genomes" /
                                      f"gen-{last:04d}.npz")
     setup = grasp.setup_from_dict(saved)
@@ -55,12 +60,19 @@ def replay(exp: str, seed: int) -> list:
 
 
 def main(argv):
-    if len(argv) != 1 or argv[0] not in FAILING:
+    if len(argv) != 1 or argv[0] not in EXPERIMENTS:
         sys.exit(f"usage: python studies/failing.py EXP, where EXP is one of "
-                 f"{', '.join(FAILING)} (got {' '.join(argv) or 'nothing'})")
+                 f"{', '.join(EXPERIMENTS)} (got {' '.join(argv) or 'nothing'})")
     exp = argv[0]
-    seeds = FAILING[exp][1]
-    rows = [row for seed in seeds for row in replay(exp, seed)]
+    try:
+        found = failing(exp)
+        if not found:
+            sys.exit(f"no finished replication under results/{exp}/ ends holding none of its "
+                     f"test trials: nothing to replay")
+        rows = [row for seed, last in found for row in replay(exp, seed, last)]
+    except runs.UsageError as e:
+        sys.exit(str(e))
+    seeds = [seed for seed, _ in found]
     name = f"failing_{exp.replace('.', '')}.csv"
     with open(ROOT / "results" / "studies" / name, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
