@@ -1,8 +1,9 @@
 """How narrow is the evolved §4.1 grasp? (issue 6, README "What makes a first held grasp so
 rare?")
 
-Runs the defaults' best controller (results/variants/base-twist-195/4.1/seed-1/best.npz, seed 1 generation 46, 48
-of the 100 test trials held under the defaults) and, for comparison, the scripted open-loop grasp
+Runs the defaults' best controller (results/variants/base-twist-195/4.1/seed-1/best.npz, seed
+1 generation 46, 44 of the 100 test trials held under the defaults; 48 on the AVX-512 path
+that recorded it, RESULTS.md "Same numbers on any machine") and, for comparison, the scripted open-loop grasp
 (SCRIPTED_GRASP, tuned at gravity 0.5) on the 100 §4.1 test trials with one setting of
 the world changed a little at a time (A3 motor gain, §3.1's friction, A1 gravity), counting
 held grasps (A7). Then it makes 100 mutants of that genome as §3.2 makes children
