@@ -1,15 +1,15 @@
 """How narrow is the evolved §4.1 grasp? (issue 6, README "What makes a first held grasp so
 rare?")
 
-Runs the defaults' best controller (results/variants/base-twist-195/4.1/seed-1/best.npz, seed
-1 generation 46, 44 of the 100 test trials held under the defaults; 48 on the AVX-512 path
-that recorded it, RESULTS.md "Same numbers on any machine") and, for comparison, the scripted open-loop grasp
-(SCRIPTED_GRASP, tuned at gravity 0.5) on the 100 §4.1 test trials with one setting of
-the world changed a little at a time (A3 motor gain, §3.1's friction, A1 gravity), counting
-held grasps (A7). Then it makes 100 mutants of that genome as §3.2 makes children
-(each bit replaced by a random one with probability 0.02) and counts how many of the 50 test
-spheres (the objects it holds) each mutant holds. Writes robustness.csv and mutants.csv
-in results/studies/. Run from the repository root: python studies/robustness.py
+Runs the defaults' best controller (results/variants/base-twist-195/4.1/seed-1/best.npz,
+seed 1 generation 46, 44 of the 100 test trials held under the defaults; 48 on the AVX-512
+path that recorded it, RESULTS.md "Same numbers on any machine") and, for comparison, the
+scripted open-loop grasp (SCRIPTED_GRASP, tuned at gravity 0.5) on the 100 §4.1 test trials
+with one setting of the world changed a little at a time (A3 motor gain, §3.1's friction, A1
+gravity), counting held grasps (A7). Then it makes 100 mutants of that genome as §3.2 makes
+children (each bit replaced by a random one with probability 0.02) and counts how many of
+the 50 test spheres (the objects it holds) each mutant holds. Writes robustness.csv and
+mutants.csv in results/studies/. Run from the repository root: python studies/robustness.py
 (an hour here, sharing the 2 cores with other runs).
 """
 import csv
