@@ -72,13 +72,12 @@ def main(argv):
         rows = [row for seed, last in found for row in replay(exp, seed, last)]
     except runs.UsageError as e:
         sys.exit(str(e))
-    seeds = [seed for seed, _ in found]
     name = f"failing_{exp.replace('.', '')}.csv"
     with open(ROOT / "results" / "studies" / name, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-    for seed in seeds:
+    for seed, _ in found:
         mine = [r for r in rows if r["seed"] == seed]
         onsets = sorted(r["onsets"] for r in mine)
         print(f"seed {seed}: onsets {onsets[0]}-{onsets[-1]} a trial (median "

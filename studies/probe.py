@@ -32,13 +32,15 @@ ENGINE_THEN = dict(solver_iterations=50, near_pairs_only=False)   # the engine s
                                                                  # figures were measured with
 
 GENERATIONS, TRIALS, SEEDS = 6, 8, (1, 2, 3)
-SETTINGS = {                                   # one factor changed at a time, each in
-    "defaults": Physics(**ENGINE_THEN),        # the engine of its time
-    "motor gain 5": Physics(**ENGINE_THEN, motor_gain=5.0),      # A3: gentler
-    "friction 1.0": Physics(**ENGINE_THEN, friction=1.0),        # §3.1 gives 0.7
-    "motor gain 20": Physics(**ENGINE_THEN, motor_gain=20.0),    # A3: sharper
-    "base twist 210": Physics(**ENGINE_THEN, base_twist=210.0),  # A2: hand starts 20 cm
-}                                                               # from §4.1's objects, not 41
+CHANGES = {                                    # one factor changed at a time
+    "defaults": {},
+    "motor gain 5": dict(motor_gain=5.0),      # A3: gentler
+    "friction 1.0": dict(friction=1.0),        # §3.1 gives 0.7
+    "motor gain 20": dict(motor_gain=20.0),    # A3: sharper
+    "base twist 210": dict(base_twist=210.0),  # A2: hand starts 20 cm from §4.1's objects, not 41
+}
+SETTINGS = {name: Physics(**ENGINE_THEN, **change) for name, change in CHANGES.items()}  # each in
+                                                                 # the engine of its time
 
 
 def setup_for(physics, seed):

@@ -1,14 +1,12 @@
 """studies/failing.py: which replications it replays, and that a replay gives the committed rows."""
 import csv
-import importlib.util
 from pathlib import Path
 
 import pytest
 
+from studies import failing
+
 ROOT = Path(__file__).resolve().parents[1]
-spec = importlib.util.spec_from_file_location("failing", ROOT / "studies" / "failing.py")
-failing = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(failing)
 
 
 def test_it_replays_the_41_replications_that_end_holding_nothing():

@@ -1,5 +1,4 @@
 """studies/screening.py: the order it runs the screening in, and the table it reports."""
-import importlib.util
 import subprocess
 import sys
 from pathlib import Path
@@ -7,11 +6,9 @@ from pathlib import Path
 import pytest
 
 import runs
+from studies import screening
 
 ROOT = Path(__file__).resolve().parents[1]
-spec = importlib.util.spec_from_file_location("screening", ROOT / "studies" / "screening.py")
-screening = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(screening)
 
 
 def write_stats(out, name, seed, tests, grasps):

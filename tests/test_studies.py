@@ -1,24 +1,13 @@
 """The study scripts that re-measure old records do it in the world those records were made in."""
 import dataclasses
-import importlib.util
-from pathlib import Path
 
+from studies import probe
 from world import Physics
-
-ROOT = Path(__file__).resolve().parents[1]
-
-
-def load(name):
-    spec = importlib.util.spec_from_file_location(name, ROOT / "studies" / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def test_the_probe_changes_one_setting_at_a_time_in_the_engine_of_its_csv():
     """probe.csv was made before 2026-12-17, with 50 solver iterations for every setting; a
     setting left on today's engine would differ from "defaults" in two things, not one."""
-    probe = load("probe")
     then = Physics(**probe.ENGINE_THEN)
     for name, physics in probe.SETTINGS.items():
         changed = {f.name for f in dataclasses.fields(Physics)
