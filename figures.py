@@ -57,6 +57,7 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=runs.say,
     net = grasp.controller_for(setup, genome)
     grasps = held = 0
     turned = []                         # (yaw at the start, at the end) of each grasped bar
+    bars = []                           # (yaw at the start, grasped) of every bar
     seed = grasp.TEST_SEED if test_seed is None else test_seed
     trials = list(enumerate(grasp.test_trials(setup.exp, max(n, setup.test_trials), seed)[:n]))
     if only is not None:
@@ -83,8 +84,10 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=runs.say,
             f"{trial.z:.2f})  -> {'GRASPED' if out.gp(setup.gp) else 'missed '}  height "
             f"{out.height:.3f}  NC {out.nc(setup.nc)}  {'held' if out.held else 'not held'} "
             f"after the plane went")
-        if trial.shape == "bar" and out.gp(setup.gp):
-            turned.append((trial.yaw_deg, out.yaw))
+        if trial.shape == "bar":
+            bars.append((trial.yaw_deg, out.gp(setup.gp)))
+            if out.gp(setup.gp):
+                turned.append((trial.yaw_deg, out.yaw))
     rate = 100.0 * grasps / n
     which = (f"the {n} test trials" if seed == grasp.TEST_SEED else
              f"{n} trials drawn from --test-seed {seed}, not the test set it was chosen on")
@@ -101,6 +104,13 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=runs.say,
         log(f"the {len(turned)} grasped bars' yaw (deg): at the start mean {mean0:.0f}, "
             f"concentration {r0:.2f}; at the end mean {mean1:.0f}, concentration {r1:.2f} "
             f"(0: any orientation, 1: all alike)")
+    if bars:                            # which starting orientations does it miss?
+        bins = [[0, 0] for _ in range(6)]                   # [grasped, bars] a 30 deg band
+        for yaw, grasped in bars:
+            bins[int(half_turn(yaw) // 30)][0] += grasped
+            bins[int(half_turn(yaw) // 30)][1] += 1
+        log("grasped by the bar's yaw at the start (deg): " + ", ".join(
+            f"{30 * k}-{30 * k + 30} {g}/{n}" for k, (g, n) in enumerate(bins)))
     return rate
 
 

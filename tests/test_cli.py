@@ -77,6 +77,12 @@ def test_replay_plot_snapshots_trajectory(run_dir):
     assert "trial   0" in proc.stdout and "success" in proc.stdout
     bars = cli("--replay", run_dir / "4.2" / "seed-1" / "genomes" / "gen-0001.npz").stdout
     assert re.search(r"trial   0  bar .* yaw +[\d.]+ -> +[\d.]+  at", bars)   # §4.2: turned?
+    bins = re.search(r"grasped by the bar's yaw at the start \(deg\): (.*)", bars).group(1)
+    counts = [tuple(map(int, c.split()[1].split("/"))) for c in bins.split(", ")]
+    assert [c.split()[0] for c in bins.split(", ")] == ["0-30", "30-60", "60-90", "90-120",
+                                                        "120-150", "150-180"]
+    assert sum(n for _, n in counts) == bars.count(" bar ")            # every trial, once
+    assert sum(g for g, _ in counts) == bars.count("GRASPED")
     proc = cli("--exp", "4.1", "--plot", "--out", run_dir)
     assert (run_dir / "4.1" / "figure-4.png").stat().st_size > 1000
     assert "seed-1: 2 generations" in proc.stdout
