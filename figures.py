@@ -105,12 +105,13 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=runs.say,
             f"concentration {r0:.2f}; at the end mean {mean1:.0f}, concentration {r1:.2f} "
             f"(0: any orientation, 1: all alike)")
     if bars:                            # which starting orientations does it miss?
-        bins = [[0, 0] for _ in range(6)]                   # [grasped, bars] a 30 deg band
+        bands = [[0, 0] for _ in range(6)]                  # [grasped, bars] in each 30 deg
         for yaw, grasped in bars:
-            bins[int(half_turn(yaw) // 30)][0] += grasped
-            bins[int(half_turn(yaw) // 30)][1] += 1
+            band = bands[int(half_turn(yaw) // 30)]
+            band[0] += grasped
+            band[1] += 1
         log("grasped by the bar's yaw at the start (deg): " + ", ".join(
-            f"{30 * k}-{30 * k + 30} {g}/{n}" for k, (g, n) in enumerate(bins)))
+            f"{30 * k}-{30 * k + 30} {got}/{total}" for k, (got, total) in enumerate(bands)))
     return rate
 
 
