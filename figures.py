@@ -105,14 +105,20 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=runs.say,
             f"concentration {r0:.2f}; at the end mean {mean1:.0f}, concentration {r1:.2f} "
             f"(0: any orientation, 1: all alike)")
     if bars:                            # which starting orientations does it miss?
-        bands = [[0, 0] for _ in range(6)]                  # [grasped, bars] in each 30 deg
-        for yaw, grasped in bars:
-            band = bands[int(half_turn(yaw) // 30)]
-            band[0] += grasped
-            band[1] += 1
         log("grasped by the bar's yaw at the start (deg): " + ", ".join(
-            f"{30 * k}-{30 * k + 30} {got}/{total}" for k, (got, total) in enumerate(bands)))
+            f"{30 * k}-{30 * k + 30} {got}/{total}"
+            for k, (got, total) in enumerate(yaw_bands(bars))))
     return rate
+
+
+def yaw_bands(bars) -> list:
+    """[grasped, bars] in each 30 deg band of yaw, 0-30 to 150-180, of (yaw, grasped) pairs."""
+    bands = [[0, 0] for _ in range(6)]
+    for yaw, grasped in bars:
+        band = bands[int(half_turn(yaw) // 30)]
+        band[0] += int(grasped)
+        band[1] += 1
+    return bands
 
 
 def axial_mean(yaws_deg) -> tuple:

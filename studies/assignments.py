@@ -1,10 +1,12 @@
 """The instructors' figures of ASSIGNMENTS.md that need no evolution: the shipped controllers
 replayed in changed worlds (exercise 2), without some of their inputs (exercise 3), with
-their memory taken away (exercise 5), and on cylinders, an object they never met
-(exercise 6, whose reference solution this file holds). Writes
-results/studies/assignments.csv; run from the repository root (about 15 minutes on one core):
+their memory taken away (exercise 5), on cylinders, an object they never met (exercise 6,
+whose reference solution this file holds), and three §4.2 controllers' bars counted by
+their starting orientation (exercise 7). Writes results/studies/assignments.csv; run from
+the repository root (about 20 minutes on one core):
 
-    python studies/assignments.py
+    python studies/assignments.py        # every exercise
+    python studies/assignments.py 7      # exercise 7 again; the other rows are kept
 """
 import csv
 import dataclasses
@@ -16,6 +18,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+import figures  # noqa: E402
 import grasp  # noqa: E402
 import runs  # noqa: E402
 import world  # noqa: E402
@@ -23,15 +26,16 @@ import world  # noqa: E402
 OUT = ROOT / "results" / "studies" / "assignments.csv"
 
 
+def outcomes(setup, make_controller, trials, w=None) -> list:
+    """The Outcome of each of `trials` with a fresh `make_controller()` in `setup`'s world."""
+    w = w or world.World(setup.physics)
+    return [grasp.run_trial(w, make_controller(), trial, setup.steps, setup.remove_at,
+                            setup.experiment.sensors) for trial in trials]
+
+
 def held(setup, make_controller, trials, w=None) -> int:
     """Test trials of `trials` that `make_controller()` holds (A7) in `setup`'s world."""
-    w = w or world.World(setup.physics)
-    count = 0
-    for trial in trials:
-        out = grasp.run_trial(w, make_controller(), trial, setup.steps, setup.remove_at,
-                              setup.experiment.sensors)
-        count += out.gp(setup.gp)
-    return count
+    return sum(out.gp(setup.gp) for out in outcomes(setup, make_controller, trials, w))
 
 
 def shipped(exp):
@@ -122,16 +126,72 @@ def exercise_6(rows):
         print(rows[-1], flush=True)
 
 
-def main():
+# Exercise 7's controllers: three §4.2 replications' best, named by their files (which a
+# later --ship leaves alone) rather than by results/best-4.2.npz (which it may replace).
+BAR_CONTROLLERS = (("seed 1, gen 98", "results/4.2/seed-1/genomes/gen-0098.npz"),
+                   ("seed 2, gen 99", "results/4.2/seed-2/genomes/gen-0099.npz"),
+                   ("seed 3, gen 77", "results/4.2/seed-3/genomes/gen-0077.npz"))
+FRESH_SEED = 12345                      # exercise 7's other trials: --test-seed 12345
+
+
+def exercise_7(rows, n_trials=100, controllers=BAR_CONTROLLERS):
+    """Held bars in each 30 deg band of starting yaw, and where the held bars end up, on the
+    test trials and on trials the controller never met."""
+    for name, path in controllers:
+        genome, saved = runs.load_genome(ROOT / path)
+        setup = grasp.setup_from_dict(saved)
+        for seed, which in ((grasp.TEST_SEED, "test trials"),
+                            (FRESH_SEED, f"trials of --test-seed {FRESH_SEED}")):
+            trials = grasp.test_trials("4.2", max(n_trials, setup.test_trials), seed)[:n_trials]
+            outs = outcomes(setup, lambda: grasp.controller_for(setup, genome), trials)
+            bars = [(t.yaw_deg, out.gp(setup.gp)) for t, out in zip(trials, outs)]
+            bands = figures.yaw_bands(bars)
+            rows.append(("7", f"{name}, {n_trials} {which}, held by starting yaw 0-30 30-60 "
+                              f"60-90 90-120 120-150 150-180",
+                         " ".join(f"{got}/{total}" for got, total in bands)))
+            print(rows[-1], flush=True)
+            ends = [out.yaw for out in outs if out.gp(setup.gp)]
+            mean, concentration = figures.axial_mean(ends) if ends else (math.nan, math.nan)
+            rows.append(("7", f"{name}, {n_trials} {which}, held bars' yaw at the end: mean "
+                              f"(deg) and concentration", f"{mean:.0f} {concentration:.2f}"))
+            print(rows[-1], flush=True)
+
+
+EXERCISES = {"2": exercise_2, "3": exercise_3, "5": exercise_5, "6": exercise_6,
+             "7": exercise_7}
+HEADER = ("exercise", "what", "held of 100 test trials (or the value)")
+
+
+def main(argv=()):
+    chosen = list(argv) or list(EXERCISES)
+    unknown = [a for a in chosen if a not in EXERCISES]
+    if unknown:
+        raise SystemExit(f"studies/assignments.py: no exercise {' '.join(unknown)} here; "
+                         f"choose from {' '.join(EXERCISES)} (exercises 1 and 4 evolve: "
+                         f"ASSIGNMENTS.md gives their commands)")
+    kept = []
+    if argv and OUT.exists():           # rerunning some exercises keeps the others' rows
+        with open(OUT, newline="") as f:
+            old = list(csv.reader(f))
+        if not old or tuple(old[0]) != HEADER:
+            raise SystemExit(f"{OUT}: not this script's table (its first line should be "
+                             f"{','.join(HEADER)}); move it away or run every exercise")
+        damaged = [row for row in old[1:] if len(row) != 3 or row[0] not in EXERCISES]
+        if damaged:
+            raise SystemExit(f"{OUT}: a row that is not exercise, what, value of exercise "
+                             f"{' '.join(EXERCISES)}: {damaged[0]}; run every exercise anew")
+        kept = [row for row in old[1:] if row[0] not in chosen]
     rows = []
-    for exercise in (exercise_2, exercise_3, exercise_5, exercise_6):
-        exercise(rows)
+    for number in chosen:
+        EXERCISES[number](rows)
+    order = list(EXERCISES)
+    rows = sorted(kept + [list(map(str, row)) for row in rows], key=lambda r: order.index(r[0]))
     OUT.parent.mkdir(parents=True, exist_ok=True)
     with open(OUT, "w", newline="") as f:
         writer = csv.writer(f)
-        writer.writerow(("exercise", "what", "held of 100 test trials (or the value)"))
+        writer.writerow(HEADER)
         writer.writerows(rows)
 
 
 if __name__ == "__main__":
-    main()
+    main(sys.argv[1:])

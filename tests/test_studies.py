@@ -1,7 +1,13 @@
-"""The study scripts that re-measure old records do it in the world those records were made in."""
+"""The study scripts that re-measure old records do it in the world those records were made
+in, and the one that measures ASSIGNMENTS.md's figures counts what a replay prints."""
+import csv
 import dataclasses
+import re
 
-from studies import probe
+import pytest
+
+import figures
+from studies import assignments, probe
 from world import Physics
 
 
@@ -13,3 +19,42 @@ def test_the_probe_changes_one_setting_at_a_time_in_the_engine_of_its_csv():
         changed = {f.name for f in dataclasses.fields(Physics)
                    if getattr(physics, f.name) != getattr(then, f.name)}
         assert len(changed) == (0 if name == "defaults" else 1), f"{name!r} changes {sorted(changed)}"
+
+
+def tiny_exercise_7(rows):
+    assignments.exercise_7(rows, n_trials=4, controllers=assignments.BAR_CONTROLLERS[:1])
+
+
+def test_rerunning_exercise_7_replaces_its_rows_keeps_the_others_and_counts_as_replay(
+        tmp_path, monkeypatch):
+    out = tmp_path / "assignments.csv"
+    out.write_text(",".join(assignments.HEADER) + '\n2,"shipped 4.1, as evolved",100\n'
+                   '7,an old row,0/1 0/0 0/0 0/0 0/0 0/0\n')
+    monkeypatch.setattr(assignments, "OUT", out)
+    monkeypatch.setitem(assignments.EXERCISES, "7", tiny_exercise_7)
+    assignments.main(["7"])
+    rows = list(csv.reader(out.open()))
+    assert rows[:2] == [list(assignments.HEADER), ["2", "shipped 4.1, as evolved", "100"]]
+    sevens = rows[2:]
+    assert [r[0] for r in sevens] == ["7"] * 4 and "an old row" not in {r[1] for r in sevens}
+    bands = [tuple(map(int, b.split("/"))) for b in sevens[0][2].split()]
+    assert len(bands) == 6 and sum(total for _, total in bands) == 4
+    printed = []                        # the same 4 test trials through --replay's code
+    name, path = assignments.BAR_CONTROLLERS[0]
+    figures.replay(assignments.ROOT / path, None, 4, False, log=printed.append)
+    line = next(p for p in printed if p.startswith("grasped by the bar's yaw"))
+    assert re.findall(r"(\d+)/(\d+)", line) == [(str(g), str(t)) for g, t in bands]
+
+
+def test_assignments_refuses_an_unknown_exercise_and_a_damaged_table(tmp_path, monkeypatch):
+    with pytest.raises(SystemExit, match="no exercise 9 here; choose from 2 3 5 6 7"):
+        assignments.main(["9"])
+    out = tmp_path / "assignments.csv"
+    damaged = ",".join(assignments.HEADER) + "\n2,a row cut short\n"
+    out.write_text(damaged)
+    monkeypatch.setattr(assignments, "OUT", out)
+    ran = []
+    monkeypatch.setitem(assignments.EXERCISES, "7", ran.append)
+    with pytest.raises(SystemExit, match="a row that is not exercise, what, value"):
+        assignments.main(["7"])
+    assert ran == [] and out.read_text() == damaged
