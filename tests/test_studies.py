@@ -7,8 +7,8 @@ import re
 import pytest
 
 import figures
-from studies import assignments, probe
-from world import Physics
+from studies import assignments, bar_contacts, probe
+from world import Physics, Trial, World
 
 
 def test_the_probe_changes_one_setting_at_a_time_in_the_engine_of_its_csv():
@@ -58,3 +58,14 @@ def test_assignments_refuses_an_unknown_exercise_and_a_damaged_table(tmp_path, m
     with pytest.raises(SystemExit, match="a row that is not exercise, what, value"):
         assignments.main(["7"])
     assert ran == [] and out.read_text() == damaged
+
+
+def test_bar_contacts_measures_turns_the_short_way_and_points_along_the_bar():
+    assert bar_contacts.turn(170.0, 10.0) == 20.0 and bar_contacts.turn(10.0, 170.0) == -20.0
+    assert bar_contacts.turn(30.0, 100.0) == 70.0 and bar_contacts.turn(0.0, 90.0) == -90.0
+    world = World(Physics())
+    world.build(Trial("bar", (0.15, 0.15, 0.5), 150.0, 90.0))   # long side along +X
+    x, y, z = world.client.getBasePositionAndOrientation(world.object)[0]
+    ends = [bar_contacts.along_the_bar(world, (x + dx, y, z)) for dx in (0.25, -0.25, 0.0)]
+    assert ends == pytest.approx([1.0, -1.0, 0.0], abs=1e-6)
+    assert bar_contacts.along_the_bar(world, (x, y, z + 0.075)) == pytest.approx(0.0, abs=1e-6)
