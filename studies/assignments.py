@@ -126,8 +126,8 @@ def exercise_6(rows):
         print(rows[-1], flush=True)
 
 
-# Exercise 7's controllers: three §4.2 replications' best, named by their files (which a
-# later --ship leaves alone) rather than by results/best-4.2.npz (which it may replace).
+# Exercise 7's controllers: a late generation's best of three §4.2 replications, named by
+# their files (a later --ship leaves them alone; it may replace results/best-4.2.npz).
 BAR_CONTROLLERS = (("seed 1, gen 98", "results/4.2/seed-1/genomes/gen-0098.npz"),
                    ("seed 2, gen 99", "results/4.2/seed-2/genomes/gen-0099.npz"),
                    ("seed 3, gen 77", "results/4.2/seed-3/genomes/gen-0077.npz"))
@@ -163,7 +163,7 @@ HEADER = ("exercise", "what", "held of 100 test trials (or the value)")
 
 
 def main(argv=()):
-    chosen = list(argv) or list(EXERCISES)
+    chosen = list(dict.fromkeys(argv)) or list(EXERCISES)      # each exercise once
     unknown = [a for a in chosen if a not in EXERCISES]
     if unknown:
         raise SystemExit(f"studies/assignments.py: no exercise {' '.join(unknown)} here; "
