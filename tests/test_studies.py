@@ -1,5 +1,6 @@
 """The study scripts that re-measure old records do it in the world those records were made
 in, and the one that measures ASSIGNMENTS.md's figures counts what a replay prints."""
+import ast
 import csv
 import dataclasses
 import re
@@ -7,7 +8,7 @@ import re
 import pytest
 
 import figures
-from studies import assignments, bar_contacts, probe
+from studies import assignments, bar_contacts, bar_plans, probe
 from world import Physics, Trial, World
 
 
@@ -69,3 +70,19 @@ def test_bar_contacts_measures_turns_the_short_way_and_points_along_the_bar():
     ends = [bar_contacts.along_the_bar(world, (x + dx, y, z)) for dx in (0.25, -0.25, 0.0)]
     assert ends == pytest.approx([1.0, -1.0, 0.0], abs=1e-6)
     assert bar_contacts.along_the_bar(world, (x, y, z + 0.075)) == pytest.approx(0.0, abs=1e-6)
+
+
+def test_bar_plans_moves_only_the_arm_and_its_recorded_plans_hold_their_bars():
+    scripted = bar_plans.world.SCRIPTED_BAR_GRASP
+    too_far = [[a + 500.0 for a in scripted[k][1][:6]] for k in bar_plans.MOVED]
+    keyframes = bar_plans.plan(too_far)
+    for (step, angles), (step0, angles0) in zip(keyframes, scripted):
+        assert step == step0 and angles[6:] == tuple(float(a) for a in angles0[6:])  # fingers
+        assert all(a <= hi for a, (_, hi) in zip(angles, bar_plans.world.JOINT_RANGES_DEG))
+    assert keyframes[3][1][:6] == keyframes[2][1][:6]     # the arm waits while the hand closes
+    rows = {float(r["yaw"]): r for r in csv.DictReader(open(bar_plans.OUT))}
+    w = World(Physics())
+    for yaw in (15.0, 45.0):            # the bands the evolved controllers miss (RESULTS.md, §4.2)
+        assert int(rows[yaw]["held_after_evaluations"]) >= 0
+        out = bar_plans.trial_of(ast.literal_eval(rows[yaw]["plan"]), w, yaw)
+        assert out.gp("held") == 1 and out.height >= 0.25
