@@ -2,10 +2,12 @@
 goes: a probe of why each evolved controller misses one band of starting yaw (RESULTS.md,
 §4.2; ASSIGNMENTS.md, exercise 7). For exercise 7's three controllers on the 100 test bars
 it records, per trial, the first contact between any part of the robot and the bar: the
-step, the robot's link, and the point on the bar along its long side (-1 and +1: its two
-ends, 0: the middle); then the bar's yaw at the first finger touch, when the plane goes and
-at the end. Writes results/studies/bar_contacts.csv and prints a summary by yaw band
-(about 2 minutes on one core):
+step, the robot's link, the point on the bar along its long side (-1 and +1: its two ends,
+0: the middle) and in the world (x, z), and the angle between the hand's motion and the
+bar; then the bar's yaw at the first finger touch, when the plane goes and at the end.
+Writes results/studies/bar_contacts.csv and prints, by band of starting yaw, the bars held,
+of them those each finger met first, the median turn and the hand's median angle (about 2
+minutes on one core):
 
     python studies/bar_contacts.py
 """
