@@ -11,7 +11,6 @@ minutes on one core):
 
     python studies/bar_contacts.py
 """
-import csv
 import math
 import statistics
 import sys
@@ -21,13 +20,14 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import runs  # noqa: E402
+from studies import write_csv  # noqa: E402
 from studies.assignments import BAR_CONTROLLERS  # noqa: E402
-from world import (C_DISTANCE, C_LINK_A, C_POS_B, CONTACT_TOLERANCE, FINGER_LINKS,  # noqa: E402
-                   PALM, World, half_turn)
+from world import (C_DISTANCE, C_LINK_A, C_POS_B, CONTACT_TOLERANCE, CYLINDER1,  # noqa: E402
+                   CYLINDER2, FINGER1, FINGER2, FINGER_LINKS, PALM, PHALANX, World, half_turn)
 
 OUT = ROOT / "results" / "studies" / "bar_contacts.csv"
-LINK_NAMES = {-1: "base", 1: "cylinder1", 3: "cylinder2", 5: "palm", 6: "finger1",
-              7: "phalanx", 8: "finger2"}
+LINK_NAMES = {-1: "base", CYLINDER1: "cylinder1", CYLINDER2: "cylinder2", PALM: "palm",
+              FINGER1: "finger1", PHALANX: "phalanx", FINGER2: "finger2"}
 HALF_LENGTH = 0.25                      # m, half a §4.2 bar's long side (its local Z)
 
 
@@ -42,8 +42,7 @@ def along_the_bar(world, point) -> float:
 
 def motion_to_bar(world) -> float:
     """The angle, deg in [0, 90], seen from above, between the palm's velocity and the bar's
-    long side: 0, the hand moves along the bar (a push through its end turns it little);
-    90, across it."""
+    long side: 0, the hand moves along the bar; 90, across it."""
     velocity = world.client.getLinkState(world.robot, PALM, computeLinkVelocity=1)[6]
     yaw = math.radians(world.object_yaw())
     axis = (math.sin(yaw), math.cos(yaw))           # the bar's local Z in (x, z), as object_yaw
@@ -61,12 +60,13 @@ class Watch:
         self.remove_at = remove_at
         self.first = None               # (step, link, along, x, z, angle) of the first contact
         self.yaw_at_finger = self.yaw_at_removal = float("nan")
+        self.finger_touched = False
 
     def __call__(self, step, world, inputs, outputs):
         if step == self.remove_at - 1:
             self.yaw_at_removal = world.object_yaw()
-        if self.first is not None and self.yaw_at_finger == self.yaw_at_finger:
-            return                      # both found (NaN != NaN until the finger touches)
+        if self.first is not None and self.finger_touched:
+            return                      # both found
         rows = [r for r in world.client.getContactPoints(bodyA=world.robot, bodyB=world.object)
                 if r[C_DISTANCE] <= CONTACT_TOLERANCE]
         if not rows:
@@ -77,7 +77,7 @@ class Watch:
                           along_the_bar(world, row[C_POS_B]), row[C_POS_B][0], row[C_POS_B][2],
                           motion_to_bar(world))
         if any(r[C_LINK_A] in FINGER_LINKS for r in rows):
-            self.yaw_at_finger = world.object_yaw()
+            self.yaw_at_finger, self.finger_touched = world.object_yaw(), True
 
 
 def main():
@@ -101,11 +101,7 @@ def main():
                              yaw_plane_removed=round(watch.yaw_at_removal, 1),
                              yaw_end=round(out.yaw, 1)))
         summarise(name, [r for r in rows if r["controller"] == name])
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    with open(OUT, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    write_csv(OUT, rows)
     print(f"wrote {OUT.relative_to(ROOT)}")
 
 

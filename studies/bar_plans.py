@@ -14,7 +14,6 @@ minutes on one core):
 
     python studies/bar_plans.py
 """
-import csv
 import sys
 from pathlib import Path
 
@@ -24,6 +23,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import world  # noqa: E402
+from studies import write_csv  # noqa: E402
 
 OUT = ROOT / "results" / "studies" / "bar_plans.csv"
 YAWS = (0.0, 15.0, 45.0, 75.0, 105.0, 135.0, 165.0)  # deg: SCRIPTED_BAR_GRASP's, then the
@@ -31,7 +31,7 @@ YAWS = (0.0, 15.0, 45.0, 75.0, 105.0, 135.0, 165.0)  # deg: SCRIPTED_BAR_GRASP's
 RESTARTS = 3                            # searches at most for one yaw
 EVALUATIONS = 400                       # trials a search may spend
 DENSITY = 150.0                         # kg/m^3, the middle of §4.2's 100-200
-STEPS, REMOVE_AT = 1000, 900            # §4.2
+STEPS, REMOVE_AT = grasp.EXPERIMENTS["4.2"].steps, grasp.EXPERIMENTS["4.2"].remove_at
 MOVED = (1, 2, 4)                       # SCRIPTED_BAR_GRASP's keyframes whose arm angles change:
                                         # down beside the bar, closing (the same), lifting
 LOW = np.array([r[0] for r in world.JOINT_RANGES_DEG], dtype=float)
@@ -50,7 +50,7 @@ def plan(arm: np.ndarray) -> tuple:
 
 
 def trial_of(keyframes, w, yaw: float, density: float = DENSITY):
-    bar = world.Trial("bar", (0.15, 0.15, 0.50), density, yaw)
+    bar = world.Trial("bar", (0.15, 0.15, 0.50), density, yaw)       # §4.2's bar, m
     return grasp.run_trial(w, world.Keyframes(keyframes), bar, STEPS, REMOVE_AT)
 
 
@@ -100,11 +100,7 @@ def main():
               + f"; the plan holds {len(held)} of the 9 bars at yaw +-5 deg and density 100, "
               f"150, 200", flush=True)
         start = arm                     # the next yaw's search starts from this plan
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    with open(OUT, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    write_csv(OUT, rows)
     print(f"wrote {OUT.relative_to(ROOT)}")
 
 
