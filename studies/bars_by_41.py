@@ -6,7 +6,6 @@ how it turns them.
 
     python studies/bars_by_41.py      # writes bars_by_41.csv and .png in results/studies/
 """
-import csv
 import sys
 from pathlib import Path
 
@@ -17,6 +16,7 @@ import grasp  # noqa: E402
 import runs  # noqa: E402
 import figures  # noqa: E402
 from world import World, half_turn  # noqa: E402
+from studies import write_csv  # noqa: E402
 
 
 def main():
@@ -33,10 +33,7 @@ def main():
                          yaw_end=round(out.yaw, 1), held=out.gp("held"), end_test=out.grasped,
                          onsets=out.onsets, first_touch=out.first_touch,
                          height=round(out.height, 3)))
-    with open(OUT / "bars_by_41.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_csv(OUT / "bars_by_41.csv", rows)
     held = [r for r in rows if r["held"]]
     print(f"held {len(held)} of 100 bars (end test {sum(r['end_test'] for r in rows)}); "
           f"touched {sum(r['onsets'] > 0 for r in rows)}")

@@ -10,7 +10,6 @@ least 20 steps (0.1 s, grasp.APART_STEPS). It writes
 results/studies/chatter.csv and prints the rows. Run from the repository root:
 python studies/chatter.py (about a minute on one core).
 """
-import csv
 import sys
 from pathlib import Path
 
@@ -21,6 +20,7 @@ sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from world import world_for  # noqa: E402
+from studies import write_csv  # noqa: E402
 
 GENOMES = [(3, 49), (5, 49), (7, 49), (8, 49),      # (seed, generation): no grasp in 50
            (1, 3), (1, 49), (2, 49)]                # before seed 1's first grasp; graspers
@@ -60,10 +60,7 @@ def onsets_by_gap(seed: int, generation: int) -> dict:
 def main():
     OUT.mkdir(parents=True, exist_ok=True)
     rows = [onsets_by_gap(seed, generation) for seed, generation in GENOMES]
-    with open(OUT / "chatter.csv", "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    write_csv(OUT / "chatter.csv", rows)
     for row in rows:
         print(row)
     print(f"wrote {OUT / 'chatter.csv'}")

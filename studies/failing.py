@@ -13,7 +13,6 @@ _42) and prints a line a seed. Run from the repository root (under a minute on o
     python studies/failing.py 4.1
     python studies/failing.py 4.2
 """
-import csv
 import statistics
 import sys
 from pathlib import Path
@@ -24,6 +23,7 @@ import figures  # noqa: E402
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from world import world_for  # noqa: E402
+from studies import write_csv  # noqa: E402
 
 EXPERIMENTS = ("4.1", "4.2")    # §4.3's 11 sensors and moving cube would need their own columns
 
@@ -73,10 +73,7 @@ def main(argv):
     except runs.UsageError as e:
         sys.exit(str(e))
     name = f"failing_{exp.replace('.', '')}.csv"
-    with open(ROOT / "results" / "studies" / name, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    write_csv(ROOT / "results" / "studies" / name, rows)
     for seed, _ in found:
         mine = [r for r in rows if r["seed"] == seed]
         onsets = sorted(r["onsets"] for r in mine)

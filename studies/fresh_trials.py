@@ -16,6 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import runs  # noqa: E402
+from studies import write_csv  # noqa: E402
 
 SEEDS = (12345, 777)        # the fresh draws: 100 trials each, never seen in evolution
 
@@ -46,10 +47,7 @@ def main(exps):
                                                   seed=seed), range(100)))
         rows.append(row)
         print(row, flush=True)
-    with open(CSV, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    write_csv(CSV, rows)
 
 
 if __name__ == "__main__":

@@ -27,6 +27,7 @@ import ga  # noqa: E402
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from world import Physics, world_for  # noqa: E402
+from studies import write_csv  # noqa: E402
 
 ENGINE_THEN = dict(solver_iterations=50, near_pairs_only=False)   # the engine settings these
                                                                  # figures were measured with
@@ -78,10 +79,7 @@ def main():
         shipped.append(dict(setting=name, held=sum(r[0] for r in res),
                             end_test=sum(r[1] for r in res)))
         print(shipped[-1], flush=True)
-    with open(OUT / "shipped.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(shipped[0]))
-        w.writeheader()
-        w.writerows(shipped)
+    write_csv(OUT / "shipped.csv", shipped)
 
     with open(OUT / "probe.csv", "w", newline="") as f:
         w = csv.writer(f)

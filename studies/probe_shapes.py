@@ -5,7 +5,6 @@ larger cubes, smaller spheres, and the first 20 test trials (cubes) made 4 and 1
 denser; and, to compare, test spheres 50-69 as they are. median_segment_steps: the
 finger segments on the object summed over the 800 steps (Outcome.touches), the median
 over the trials. Run from the repository root: python studies/probe_shapes.py"""
-import csv
 import dataclasses
 import sys
 from pathlib import Path
@@ -16,6 +15,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from world import world_for  # noqa: E402
+from studies import write_csv  # noqa: E402
 
 genome, saved = runs.load_genome(Path(__file__).resolve().parents[1] / "results/variants/base-twist-195/4.1/seed-1/best.npz")
 setup = grasp.setup_from_dict(saved)
@@ -53,7 +53,4 @@ for name, factor, trials in cases:
                end_height_max=round(max(o.height for o in outs), 2))
     print(row, flush=True)
     rows.append(row)
-with open(Path(__file__).resolve().parents[1] / "results/studies/probe_shapes.csv", "w", newline="") as f:
-    w = csv.DictWriter(f, fieldnames=list(rows[0]))
-    w.writeheader()
-    w.writerows(rows)
+write_csv(Path(__file__).resolve().parents[1] / "results/studies/probe_shapes.csv", rows)

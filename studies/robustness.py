@@ -28,6 +28,7 @@ import ga  # noqa: E402
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from world import Keyframes, Physics, SCRIPTED_GRASP, SCRIPTED_PHYSICS, world_for  # noqa: E402
+from studies import write_csv  # noqa: E402
 
 ENGINE_THEN = dict(solver_iterations=50, near_pairs_only=False)   # the engine settings these
                                                                  # figures were measured with
@@ -66,10 +67,7 @@ def main():
                 functools.partial(held, controller=controller, physics=physics), range(100)))
         rows.append(row)
         print(row, flush=True)
-    with open(OUT / "robustness.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_csv(OUT / "robustness.csv", rows)
 
     bits, _ = runs.load_genome(SHIPPED)
     mutants = ga.mutate(np.repeat(bits[None], 100, axis=0), np.random.default_rng(6), 0.02)

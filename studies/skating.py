@@ -10,7 +10,6 @@ Bullet multiplies the two) and gravity, it writes how far the object went, how f
 tilted, and whether it came to rest, to results/studies/skating.csv. Run from the
 repository root: python studies/skating.py (a few seconds).
 """
-import csv
 import dataclasses
 import math
 import sys
@@ -21,6 +20,7 @@ ROOT = HERE.parent
 OUT = ROOT / "results" / "studies"
 sys.path.insert(0, str(ROOT))
 from world import Physics, Trial, World  # noqa: E402  (first: it silences PyBullet's banner)
+from studies import write_csv  # noqa: E402
 import pybullet  # noqa: E402
 
 PUSH = 0.5                      # m/s along +x, the speed of a brisk touch
@@ -65,10 +65,7 @@ def main():
                        **push(trial, gravity, friction))
             rows.append(row)
             print(row)
-    with open(OUT / "skating.csv", "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    write_csv(OUT / "skating.csv", rows)
     print(f"wrote {OUT / 'skating.csv'}")
 
 

@@ -9,7 +9,6 @@ test trials, in which a finger segment touches the wrist's box; and then how man
 and without that collision (--no-wrist-collision). Run from the repository root:
 python studies/wrist_jam.py (a few minutes on one core).
 """
-import csv
 import dataclasses
 import sys
 from pathlib import Path
@@ -21,6 +20,7 @@ sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from world import CONTACT_TOLERANCE, C_DISTANCE, C_LINK_B, FINGER_LINKS, Keyframes, Physics, SCRIPTED_GRASP, SCRIPTED_PHYSICS, WRIST, world_for  # noqa: E402
+from studies import write_csv  # noqa: E402
 
 ENGINE_THEN = dict(solver_iterations=50, near_pairs_only=False)   # the engine settings these
                                                                  # figures were measured with
@@ -79,10 +79,7 @@ def main():
                              value=held_of_100(make, dataclasses.replace(physics,
                                                                          wrist_collision=wrist))))
             print(rows[-1], flush=True)
-    with open(OUT / "wrist_jam.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_csv(OUT / "wrist_jam.csv", rows)
 
 
 if __name__ == "__main__":

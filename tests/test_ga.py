@@ -3,7 +3,7 @@ import multiprocessing
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, strategies as st
 
 import ga
 

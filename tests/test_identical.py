@@ -1,7 +1,6 @@
 """The trial loop's speed-ups change nothing: run_trial (batched, pre-bound PyBullet calls,
 lean contact parsing) gives bit-identical outcomes to a plain reference loop written with
 the obvious per-call API, for a fixed set of genomes and trials."""
-import math
 
 import numpy as np
 import pytest

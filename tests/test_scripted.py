@@ -8,7 +8,6 @@ grasping works (tests/test_shipped.py). The fingertips reach the whole area of Â
 no object of any experiment starts inside the arm.
 """
 import numpy as np
-import pybullet
 import pytest
 
 import grasp
