@@ -303,6 +303,8 @@ def ship(out_dir: Path, exp: str) -> Path:
 CAMERA = dict(eye=(1.9, 1.3, -1.9), target=(0.75, 0.25, -0.1), up=(0.0, 1.0, 0.0))
 FOV_DEG = 50.0                          # vertical field of view of every picture
 NEAR, FAR = 0.1, 10.0                   # m, what a picture shows lies between these
+FRAME_PIXELS = (640, 480)               # width, height each frame of Figures 5 and 8 is rendered
+                                        # at, before crop_to_subject cuts it down
 
 
 def camera_matrices(camera: dict, width: int, height: int) -> tuple:
@@ -365,7 +367,8 @@ def film(physics: Physics, net, trial: Trial, steps: int, remove_at: int, sensor
          out_png: Path, frames: int = 8) -> Path:
     """`frames` frames of one trial of `net`, left to right, top to bottom. The camera is
     fixed for the whole trial and frames the arm's base and everywhere the hand goes (a
-    first, unfilmed run of the same trial finds where that is)."""
+    first, unfilmed run of the same trial finds where that is); the frames are then cut to
+    what moves in them and labelled with their step."""
     from PIL import Image
     world = World(physics, visuals=True)
     net.reset()
@@ -380,14 +383,55 @@ def film(physics: Physics, net, trial: Trial, steps: int, remove_at: int, sensor
 
         def __call__(self, sensors):
             if Filming.step in when:
-                images.append(render(world, camera=camera))
+                images.append(render(world, *FRAME_PIXELS, camera=camera))
             Filming.step += 1
             return net(sensors)
 
     grasp.run_trial(world, Filming(), trial, steps, remove_at, sensors)
-    rows = [np.concatenate(images[i:i + 4], axis=1) for i in range(0, len(images), 4)]
-    Image.fromarray(np.concatenate(rows, axis=0)).save(out_png)
+    labels = [f"step {step}" + (" (no plane)" if step >= remove_at else "")
+              for step in sorted(when)]
+    Image.fromarray(contact_sheet(crop_to_subject(images), labels)).save(out_png)
     return out_png
+
+
+def crop_to_subject(images: list, margin: int = 16) -> list:
+    """`images` (same-sized frames from one fixed camera) all cut to one box: the smallest
+    that holds every pixel, in any frame, that is not the background (the first frame's
+    commonest colour), plus `margin` pixels round it. The camera frames the arm's whole swing,
+    so in any one frame the arm fills little of the picture; the cut keeps what moves."""
+    stack = np.stack(images)
+    packed = stack[0].astype(np.int64) @ (1 << 16, 1 << 8, 1)     # one integer per colour
+    colours, counts = np.unique(packed, return_counts=True)
+    commonest = colours[counts.argmax()]
+    background = np.array([commonest >> 16, (commonest >> 8) & 255, commonest & 255])
+    subject = np.any(stack != background, axis=3).any(axis=0)
+    rows, cols = np.nonzero(subject)
+    if rows.size == 0:                  # nothing but background: keep the frames whole
+        return list(images)
+    height, width = subject.shape
+    top, bottom = max(rows.min() - margin, 0), min(rows.max() + margin + 1, height)
+    left, right = max(cols.min() - margin, 0), min(cols.max() + margin + 1, width)
+    return [image[top:bottom, left:right] for image in images]
+
+
+def contact_sheet(images: list, labels: list, per_row: int = 4, gap: int = 4) -> np.ndarray:
+    """Same-sized `images`, `per_row` to a row (left to right, top to bottom, as the paper's
+    Figures 5 and 8 are read), each under its label on a white strip, `gap` white pixels
+    between them."""
+    from PIL import Image, ImageDraw, ImageFont
+    height, width = images[0].shape[:2]
+    font = ImageFont.load_default(size=max(12, min(24, width // 16)))
+    strip = font.size + 8                       # the white band above a frame with its label
+    cell = strip + height
+    n_rows = -(-len(images) // per_row)
+    sheet = Image.new("RGB", (per_row * width + (per_row - 1) * gap,
+                              n_rows * cell + (n_rows - 1) * gap), "white")
+    draw = ImageDraw.Draw(sheet)
+    for i, (image, label) in enumerate(zip(images, labels)):
+        left, top = (i % per_row) * (width + gap), (i // per_row) * (cell + gap)
+        draw.text((left + 4, top + 3), label, fill="black", font=font)
+        sheet.paste(Image.fromarray(image), (left, top + strip))
+    return np.asarray(sheet)
 
 
 def footprint(trial: Trial) -> np.ndarray:

@@ -351,6 +351,37 @@ def test_a_bent_wrist_drives_the_second_finger_into_its_box_unless_told_not_to(w
     assert ((world.WRIST, world.FINGER2) in pairs) == wrist_collision
 
 
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 59), st.integers(0, 79)), min_size=1, max_size=8),
+       st.integers(0, 20))
+def test_the_snapshot_cut_keeps_every_moving_pixel_and_only_a_margin_more(dots, margin):
+    """Figures 5 and 8 are cut to what moves in them: every frame gets the same cut, and no
+    pixel that is not background, in any frame, is lost."""
+    frames = []
+    for row, col in dots:                       # one frame per dot, on a grey background
+        frame = np.full((60, 80, 3), 150, dtype=np.uint8)
+        frame[row, col] = (200, 30, 30)
+        frames.append(frame)
+    cut = figures.crop_to_subject(frames, margin)
+    assert len({c.shape for c in cut}) == 1
+    rows, cols = zip(*dots)
+    assert cut[0].shape[:2] == (min(max(rows) + margin + 1, 60) - max(min(rows) - margin, 0),
+                                min(max(cols) + margin + 1, 80) - max(min(cols) - margin, 0))
+    assert sum(int(np.any(c != 150, axis=2).sum()) for c in cut) == len(dots)
+
+
+def test_the_contact_sheet_reads_left_to_right_then_down_under_labels():
+    frames = [np.full((30, 40, 3), 10 * i, dtype=np.uint8) for i in range(6)]
+    sheet = figures.contact_sheet(frames, [f"step {i}" for i in range(6)], per_row=4, gap=2)
+    strip = sheet.shape[0] // 2 - 30 - 1        # two rows of (label strip + frame), a gap of 2
+    assert sheet.shape == (2 * (strip + 30) + 2, 4 * 40 + 3 * 2, 3)
+    for i in range(6):                          # frame i sits in row i // 4, column i % 4
+        top, left = (i // 4) * (strip + 30 + 2) + strip, (i % 4) * 42
+        assert np.all(sheet[top:top + 30, left:left + 40] == 10 * i)
+    assert np.any(sheet[:strip, :40] < 128)     # the first label is written in its strip
+    assert np.all(sheet[-30:, 2 * 42:] == 255)  # the two empty cells stay white
+
+
 @settings(max_examples=30, deadline=None)
 @given(st.lists(st.tuples(*[st.floats(-3.0, 3.0)] * 3), min_size=1, max_size=20))
 def test_the_snapshot_camera_has_every_point_in_view(points):
