@@ -15,6 +15,7 @@ sys.path.insert(0, str(HERE.parent))
 import grasp  # noqa: E402
 import runs  # noqa: E402
 import figures  # noqa: E402
+import pictures  # noqa: E402
 from world import World, half_turn  # noqa: E402
 from studies import write_csv  # noqa: E402
 
@@ -41,7 +42,7 @@ def main():
         mean, r = figures.axial_mean([row[name] for row in held])
         print(f"  held bars' {name}: axial mean {mean:.0f} deg, concentration {r:.2f}")
     first = held[0]["trial"]            # Figure 8's kind of picture, of the first bar held
-    figures.film(setup.physics, net, grasp.test_trials("4.2", 100)[first], bars.steps,
+    pictures.film(setup.physics, net, grasp.test_trials("4.2", 100)[first], bars.steps,
                bars.remove_at, bars.sensors, OUT / "bars_by_41.png")
 
 

@@ -13,6 +13,7 @@ from hypothesis import HealthCheck, example, given, settings, strategies as st
 
 import grasp
 import figures
+import pictures
 import world
 
 WORLD = world.World()
@@ -362,7 +363,7 @@ def test_the_snapshot_cut_keeps_every_moving_pixel_and_only_a_margin_more(dots, 
         frame = np.full((60, 80, 3), 150, dtype=np.uint8)
         frame[row, col] = (200, 30, 30)
         frames.append(frame)
-    cut = figures.crop_to_subject(frames, margin)
+    cut = pictures.crop_to_subject(frames, margin)
     assert len({c.shape for c in cut}) == 1
     rows, cols = zip(*dots)
     assert cut[0].shape[:2] == (min(max(rows) + margin + 1, 60) - max(min(rows) - margin, 0),
@@ -372,7 +373,7 @@ def test_the_snapshot_cut_keeps_every_moving_pixel_and_only_a_margin_more(dots, 
 
 def test_the_contact_sheet_reads_left_to_right_then_down_under_labels():
     frames = [np.full((30, 40, 3), 10 * i, dtype=np.uint8) for i in range(6)]
-    sheet = figures.contact_sheet(frames, [f"step {i}" for i in range(6)], per_row=4, gap=2)
+    sheet = pictures.contact_sheet(frames, [f"step {i}" for i in range(6)], per_row=4, gap=2)
     strip = sheet.shape[0] // 2 - 30 - 1        # two rows of (label strip + frame), a gap of 2
     assert sheet.shape == (2 * (strip + 30) + 2, 4 * 40 + 3 * 2, 3)
     for i in range(6):                          # frame i sits in row i // 4, column i % 4
@@ -386,7 +387,7 @@ def test_the_contact_sheet_reads_left_to_right_then_down_under_labels():
 @given(st.lists(st.tuples(*[st.floats(-3.0, 3.0)] * 3), min_size=1, max_size=20))
 def test_the_snapshot_camera_has_every_point_in_view(points):
     """Figures 5 and 8: what `framing` is given (the hand's path, the base) is in the picture."""
-    view, proj = map(np.array, figures.camera_matrices(figures.framing(points), 320, 240))
+    view, proj = map(np.array, pictures.camera_matrices(pictures.framing(points), 320, 240))
     clip = np.c_[np.array(points), np.ones(len(points))] @ view.reshape(4, 4) @ proj.reshape(4, 4)
     assert np.all(clip[:, 3] > 0)                                # in front of the camera
     assert np.all(np.abs(clip[:, :2] / clip[:, 3:]) <= 1.0)       # inside the frame
