@@ -8,7 +8,7 @@ import re
 import pytest
 
 import figures
-from studies import assignments, bar_contacts, bar_plans, probe
+from studies import assignments, bar_contacts, bar_plans, plan_coverage, probe
 from world import Physics, Trial, World
 
 
@@ -86,3 +86,21 @@ def test_bar_plans_moves_only_the_arm_and_its_recorded_plans_hold_their_bars():
         assert int(rows[yaw]["held_after_evaluations"]) >= 0
         out = bar_plans.trial_of(ast.literal_eval(rows[yaw]["plan"]), w, yaw)
         assert out.gp("held") == 1 and out.height >= 0.25
+
+
+def test_plan_coverage_records_what_a_replay_of_each_plan_does(tmp_path):
+    recorded = {(float(r["plan_for_yaw"]), float(r["yaw"])): int(r["held"])
+                for r in csv.DictReader(open(plan_coverage.OUT))}
+    plans = plan_coverage.read_plans()
+    assert len(recorded) == len(plans) * len(plan_coverage.YAWS)
+    held = plan_coverage.held_yaws([dict(plan_for_yaw=p, yaw=y, held=h)
+                                    for (p, y), h in recorded.items()])
+    # one held and one missed bar of the plan that holds most (RESULTS.md, §4.2), replayed
+    widest = max(held, key=lambda p: len(held[p]))
+    yes, no = min(held[widest]), min(set(plan_coverage.YAWS) - held[widest])
+    rows = plan_coverage.coverage({widest: plans[widest]}, [yes, no])
+    assert [r["held"] for r in rows] == [1, 0]
+    damaged = tmp_path / "bar_plans.csv"
+    damaged.write_text("yaw,held_after_evaluations\n0.0,1\n")
+    with pytest.raises(SystemExit, match="not bar_plans.py's table"):
+        plan_coverage.read_plans(damaged)
