@@ -17,7 +17,8 @@ from runs import load_genome
 from world import BASE_POSITION, Physics, Trial, World
 
 
-CAMERA = dict(eye=(1.9, 1.3, -1.9), target=(0.75, 0.25, -0.1), up=(0.0, 1.0, 0.0))
+CAMERA = dict(eye=(1.9, 1.3, -1.9), target=(0.75, 0.25, -0.1), up=(0.0, 1.0, 0.0))  # m: render's
+                                        # default, from in front, right and above, at the object
 FOV_DEG = 50.0                          # vertical field of view of every picture
 NEAR, FAR = 0.1, 10.0                   # m, what a picture shows lies between these
 FRAME_PIXELS = (640, 480)               # width, height each frame of Figures 5 and 8 is rendered
@@ -32,6 +33,8 @@ def camera_matrices(camera: dict, width: int, height: int) -> tuple:
 
 
 def render(world: World, width=320, height=240, camera=CAMERA) -> np.ndarray:
+    """The world as `camera` sees it: height x width x 3 RGB bytes (PyBullet's software
+    renderer, so that no display is needed)."""
     view, proj = camera_matrices(camera, width, height)
     img = world.client.getCameraImage(width, height, view, proj,
                                       renderer=pybullet.ER_TINY_RENDERER)[2]

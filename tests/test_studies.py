@@ -89,17 +89,18 @@ def test_bar_plans_moves_only_the_arm_and_its_recorded_plans_hold_their_bars():
 
 
 def test_plan_coverage_records_what_a_replay_of_each_plan_does(tmp_path):
-    recorded = {(float(r["plan_for_yaw"]), float(r["yaw"])): int(r["held"])
-                for r in csv.DictReader(open(plan_coverage.OUT))}
+    rows = list(csv.DictReader(open(plan_coverage.OUT)))
     plans = plan_coverage.read_plans()
-    assert len(recorded) == len(plans) * len(plan_coverage.YAWS)
-    held = plan_coverage.held_yaws([dict(plan_for_yaw=p, yaw=y, held=h)
-                                    for (p, y), h in recorded.items()])
+    found = [r for r in rows if r["searched"] == "0"]
+    assert len(found) == len(plans) * len(plan_coverage.YAWS)
+    held = plan_coverage.held_yaws([dict(plan_for_yaw=float(r["plan_for_yaw"]), searched=0,
+                                         yaw=float(r["yaw"]), held=int(r["held"]))
+                                    for r in found])
     # one held and one missed bar of the plan that holds most (RESULTS.md, §4.2), replayed
-    widest = max(held, key=lambda p: len(held[p]))
-    yes, no = min(held[widest]), min(set(plan_coverage.YAWS) - held[widest])
-    rows = plan_coverage.coverage({widest: plans[widest]}, [yes, no])
-    assert [r["held"] for r in rows] == [1, 0]
+    widest = max(held, key=lambda p: len(held[p]))[0]
+    yes, no = min(held[widest, 0]), min(set(plan_coverage.YAWS) - held[widest, 0])
+    replayed = plan_coverage.coverage({widest: plans[widest]}, [yes, no])
+    assert [r["held"] for r in replayed] == [1, 0]
     damaged = tmp_path / "bar_plans.csv"
     damaged.write_text("yaw,held_after_evaluations\n0.0,1\n")
     with pytest.raises(SystemExit, match="not bar_plans.py's table"):
