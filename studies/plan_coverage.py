@@ -8,7 +8,8 @@ choose among them by touch. Then, to ask whether a wider single movement is near
 search mutates the arm's angles of the two widest plans (MUTANTS each, scored on 12 yaws,
 every 15 deg) and keeps a mutant that holds as many or more. Writes
 results/studies/plan_coverage.csv (a row per plan and yaw; `searched` is 1 in the rows of a
-plan the search made from the plan found for `plan_for_yaw`; 15-30 minutes on one core):
+plan the search made from the plan found for `plan_for_yaw`; about 30 minutes on one core
+that shares the machine with a run, nearly all of it the search):
 
     python studies/plan_coverage.py
 """
