@@ -141,7 +141,8 @@ def contact_sheet(images: list, labels: list, per_row: int = 4, gap: int = 4) ->
     from PIL import Image, ImageDraw, ImageFont
     height, width = images[0].shape[:2]
     font = ImageFont.load_default(size=max(12, min(24, width // 16)))
-    strip = font.size + 8                       # the white band above a frame with its label
+    strip = getattr(font, "size", 11) + 8       # the white band above a frame with its label
+                                                # (11: the bitmap font, where Pillow lacks FreeType)
     cell = strip + height
     n_rows = -(-len(images) // per_row)
     sheet = Image.new("RGB", (per_row * width + (per_row - 1) * gap,
