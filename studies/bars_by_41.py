@@ -43,7 +43,7 @@ def main():
         print(f"  held bars' {name}: axial mean {mean:.0f} deg, concentration {r:.2f}")
     first = held[0]["trial"]            # Figure 8's kind of picture, of the first bar held
     pictures.film(setup.physics, net, grasp.test_trials("4.2", 100)[first], bars.steps,
-               bars.remove_at, bars.sensors, OUT / "bars_by_41.png")
+                  bars.remove_at, bars.sensors, OUT / "bars_by_41.png")
 
 
 if __name__ == "__main__":

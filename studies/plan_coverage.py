@@ -4,9 +4,9 @@ that studies/bar_plans.py found for one yaw (results/studies/bar_plans.csv) is r
 today's default world. An evolved §4.2 controller misses one band of about 60 deg
 (RESULTS.md, §4.2): if one plan, which senses nothing, holds a band that wide, then covering
 the half turn takes only a few behaviours, and the question is whether a controller can
-choose among them by touch. Then, to ask whether a wider single movement is near, a random
-search mutates the arm's angles of the two widest plans (MUTANTS each, scored on 12 yaws,
-every 15 deg) and keeps a mutant that holds as many or more. Writes
+choose among them by what it senses. Then, to ask whether a wider single movement is near, a
+random search mutates the arm's angles of the two widest plans (MUTANTS each, scored on 12
+yaws, every 15 deg) and keeps a mutant that holds as many or more. Writes
 results/studies/plan_coverage.csv (a row per plan and yaw; `searched` is 1 in the rows of a
 plan the search made from the plan found for `plan_for_yaw`; about 30 minutes on one core
 that shares the machine with a run, nearly all of it the search):
