@@ -126,11 +126,12 @@ def exercise_6(rows):
         print(rows[-1], flush=True)
 
 
-# Exercise 7's controllers: a late generation's best of three §4.2 replications, named by
-# their files (a later --ship leaves them alone; it may replace results/best-4.2.npz).
+# Exercise 7's controllers: the best generation of each §4.2 replication that grasps, named
+# by their files (a later --ship leaves them alone; it may replace results/best-4.2.npz).
 BAR_CONTROLLERS = (("seed 1, gen 98", "results/4.2/seed-1/genomes/gen-0098.npz"),
                    ("seed 2, gen 99", "results/4.2/seed-2/genomes/gen-0099.npz"),
-                   ("seed 3, gen 77", "results/4.2/seed-3/genomes/gen-0077.npz"))
+                   ("seed 3, gen 83", "results/4.2/seed-3/genomes/gen-0083.npz"),
+                   ("seed 4, gen 78", "results/4.2/seed-4/genomes/gen-0078.npz"))
 FRESH_SEED = 12345                      # exercise 7's other trials: --test-seed 12345
 
 
