@@ -26,13 +26,31 @@ QUICK = dict(population=20, trials=4, test_trials=10, generations=15)
 # work (fitness rising, first grasps) in a few minutes on 2 cores.
 
 
-def positive(text: str) -> int:
+def whole(low: int):
+    """An argparse type: a whole number >= low, refused clearly otherwise."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+        if value < low:
+            raise argparse.ArgumentTypeError(f"expected a number of at least {low}, got {value}")
+        return value
+    return parse
+
+
+positive = whole(1)
+non_negative = whole(0)         # seeds: NumPy's generators take 0 and up
+
+
+def finite(text: str) -> float:
+    """An argparse type: any finite number."""
     try:
-        value = int(text)
+        value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a number of at least 1, got {value}")
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text}")
     return value
 
 
@@ -74,7 +92,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--exp", choices=list(EXPERIMENTS), help="the paper's experiment (section)")
     g = p.add_argument_group("scale (defaults: the paper's, from the table below)")
     g.add_argument("--replications", type=positive, help="replications to run (paper: 10)")
-    g.add_argument("--seed", type=int, default=1, help="seed of the first replication; "
+    g.add_argument("--seed", type=non_negative, default=1, help="seed of the first replication; "
                    "replication k uses seed+k (default 1)")
     g.add_argument("--generations", type=positive, help="generations per replication")
     g.add_argument("--population", type=positive, help="individuals per generation (paper: 100); "
@@ -137,9 +155,10 @@ def parser() -> argparse.ArgumentParser:
     g = p.add_argument_group("looking at results")
     g.add_argument("--replay", type=Path, metavar="FILE", help="run a saved genome on its "
                    "experiment's test trials and print each outcome")
-    g.add_argument("--test-seed", type=int, metavar="N", help="with --replay: draw the test "
-                   "trials from seed N instead of the fixed set every generation was tested on "
-                   f"(seed {TEST_SEED}), to try a controller on trials it was never chosen on")
+    g.add_argument("--test-seed", type=non_negative, metavar="N", help="with --replay: draw "
+                   "the test trials from seed N instead of the fixed set every generation was "
+                   f"tested on (seed {TEST_SEED}), to try a controller on trials it was never "
+                   "chosen on")
     g.add_argument("--gui", action="store_true", help="with --replay: open PyBullet's window")
     g.add_argument("--plot", nargs="*", type=Path, metavar="DIR", help="draw Figure 4, 7 or 10 "
                    "of --exp from the runs in --out; given folders (run folders, or --out "
@@ -147,14 +166,14 @@ def parser() -> argparse.ArgumentParser:
     g.add_argument("--plot-trial", action="store_true", help="with --replay and --trial-index: "
                    "one PNG of that trial, step by step: touch sensors, joint angles and the "
                    "desired ones, the object's height")
-    g.add_argument("--shift", nargs=2, type=float, metavar=("DX", "DZ"), help="with --replay: "
+    g.add_argument("--shift", nargs=2, type=finite, metavar=("DX", "DZ"), help="with --replay: "
                    "move every test object by DX, DZ metres")
     g.add_argument("--ship", action="store_true", help="copy the best genome of --exp's runs "
                    "in --out (by test success) to <out>/best-<exp>.npz")
     g.add_argument("--snapshots", type=Path, metavar="FILE", help="eight frames of one trial "
-                   "of a genome (Figures 5, 8), saved as a PNG beside it")
+                   "of a genome (Figures 5, 8), saved as a PNG in --out")
     g.add_argument("--trajectory", type=Path, metavar="FILE", help="Figure 11: the hand's x-z "
-                   "path of a §4.3 genome, saved as a PNG beside it")
+                   "path of a §4.3 genome, saved as a PNG in --out")
     g.add_argument("--trial-index", type=int, metavar="K", help="one test trial only: the "
                    "one --snapshots films (default 0), or the one --replay runs")
     g.add_argument("--picture", type=Path, metavar="PNG", help="draw the arm in its initial "

@@ -474,6 +474,7 @@ def main(args, physics: dict):
         else:
             print(f"wrote {trajectory(genome, args.out / f'{genome.stem}.trajectory.png')}")
     elif args.picture:
+        args.picture.parent.mkdir(parents=True, exist_ok=True)
         print(f"wrote {picture(args.picture)}")
     elif args.plot:                     # folders given: overlay them
         print(f"wrote {overlay(args.plot, args.exp, args.out / 'overlay.png')}")

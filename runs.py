@@ -246,9 +246,27 @@ def row_problem(row: list, generation: int) -> str:
     return ""
 
 
+def against_genome(row: list, genomes: Path) -> str:
+    """What in a well-formed row disagrees with its generation's genome file, which records
+    the same best fitness and test success ('' if nothing, or if there is no such file)."""
+    path = genomes / f"gen-{int(row[0]):04d}.npz"
+    if not path.exists():
+        return ""
+    try:
+        with np.load(path) as f:
+            fit, test = float(f["fitness"]), float(f["test_success"])
+    except Exception as e:
+        return f"its generation's genome file {path} is unreadable ({e})"
+    if (f"{fit:.0f}", f"{test:.1f}") != (row[1], row[4]):
+        return (f"best_fitness {row[1]} and test_success {row[4]}, where {path} records "
+                f"{fit:.0f} and {test:.1f}")
+    return ""
+
+
 def read_stats(path: Path) -> list:
-    """The rows of a run's stats.csv, every one checked; a damaged or edited file is refused
-    with the line that is wrong, before anything reads or writes it."""
+    """The rows of a run's stats.csv, every one checked, and checked against the genome file
+    of its generation where there is one; a damaged or edited file is refused with the line
+    that is wrong, before anything reads or writes it."""
     if not path.exists():
         return []
     try:
@@ -260,7 +278,7 @@ def read_stats(path: Path) -> list:
         raise UsageError(f"{path}, line 1: not the header of a stats file of this program (expected "
                          f"{','.join(STATS_HEADER)})")
     for number, row in enumerate(rows[1:], start=2):
-        problem = row_problem(row, number - 2)
+        problem = row_problem(row, number - 2) or against_genome(row, path.parent / "genomes")
         if problem:
             raise UsageError(f"{path}, line {number}: {problem}. Nothing was changed. The file is "
                              f"damaged or was edited: restore it (git checkout, or from a copy) "

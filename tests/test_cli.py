@@ -170,6 +170,11 @@ def test_bad_genome_files_are_refused(run_dir, tmp_path):
     (["--exp", "4.1", "--generations", "0"], "expected a number of at least 1, got 0"),
     (["--exp", "4.1", "--population", "-5"], "expected a number of at least 1, got -5"),
     (["--exp", "4.1", "--trials", "two"], "expected a whole number, got 'two'"),
+    (["--exp", "4.1", "--seed", "-1"], "--seed: expected a number of at least 0, got -1"),
+    (["--replay", ROOT / "results" / "best-4.1.npz", "--test-seed", "-3"],
+     "--test-seed: expected a number of at least 0, got -3"),
+    (["--replay", ROOT / "results" / "best-4.1.npz", "--shift", "0.1", "nan"],
+     "--shift: expected a finite number, got nan"),
     (["--exp", "4.1", "--population", "12"], "use a multiple of 5"),
     (["--exp", "4.1", "--friction", "-1"], "--friction: expected a number at least 0, got -1"),
     (["--exp", "4.1", "--motor-gain", "0"], "--motor-gain: expected a number above 0, got 0"),
@@ -393,3 +398,9 @@ def test_the_success_figures_mark_the_papers_numbers(tmp_path, monkeypatch, exp,
     assert [y for y, _ in drawn] == marks
     assert all(label.startswith("paper: ") and f"{y:g}%" in label for y, label in drawn)
     assert grasp.EXPERIMENTS[exp].paper_result.startswith(f"best run up to {marks[0]:g}%")
+
+
+def test_picture_makes_the_folder_it_is_asked_to_write_into(tmp_path):
+    png = tmp_path / "not-yet" / "figure-3.png"
+    proc = cli("--picture", png)
+    assert png.stat().st_size > 0 and f"wrote {png}" in proc.stdout

@@ -103,8 +103,21 @@ def test_gui_without_a_display_says_what_to_do_instead():
             "needs a display", "--snapshots", "xvfb-run")
 
 
+def edit_field(line: int, field: int, value: str):
+    """A stats.csv text with one field of one line changed, as a hand edit would change it."""
+    def edit(text):
+        lines = text.splitlines(keepends=True)
+        cells = lines[line].rstrip("\n").split(",")
+        cells[field] = value
+        lines[line] = ",".join(cells) + "\n"
+        return "".join(lines)
+    return edit
+
+
 @pytest.mark.parametrize("damage,words", [
     (lambda text: text + "garbage,line,here\n", ["line 4", "3 fields"]),
+    (edit_field(2, 4, "99.9"), ["line 3", "test_success 99.9", "gen-0001.npz records"]),
+    (edit_field(1, 1, "123456"), ["line 2", "best_fitness 123456", "gen-0000.npz records"]),
     (lambda text: text + "\n", ["line 4", "blank line"]),
     (lambda text: text.replace("\n1,", "\n1,abc,,,\n1,", 1), ["line 3", "5 fields"]),
     (lambda text: text.replace("\n1,", "\n1,abc,,,,\n1,", 1), ["line 3", "'abc' is not a number"]),
