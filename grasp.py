@@ -5,8 +5,9 @@ Read top to bottom: one trial (§3.2's four steps: sense, think, act, step) -> f
 (Setup) and an individual's evaluation -> the replication loop -> running an experiment
 (its plan, the pool of workers). `world.py` is the simulated world (§3.1), `network.py` the
 controller, `ga.py` the genetic algorithm, `runs.py` a run's files, `figures.py` the
-paper's figures, `cli.py` the command line. Section numbers (§) are the paper's; A1..A7 are
-the readings listed in the README where the paper is silent or garbled.
+paper's figures (`pictures.py` those rendered from the simulation), `cli.py` the command
+line. Section numbers (§) are the paper's; A1..A7 are the readings listed in the README
+where the paper is silent or garbled.
 
     python grasp.py --exp 4.1 --quick       # see evolution work in minutes
     python grasp.py --exp 4.2               # the paper's §4.2 at its scale
@@ -175,6 +176,9 @@ EXPERIMENTS = {
 }
 
 
+BAR_SIZE = (0.15, 0.15, 0.50)      # §4.2's bar: 15 x 15 x 50 cm (x, y, z before its yaw), m
+
+
 def draw_trials(section: str, rng: np.random.Generator, n: int) -> list:
     """The trial conditions of §4.1, §4.2 or §4.3, drawn from `rng`."""
     trials = []
@@ -186,7 +190,7 @@ def draw_trials(section: str, rng: np.random.Generator, n: int) -> list:
             else:
                 trials.append(Trial("sphere", (rng.uniform(0.10, 0.15),), density, yaw))
         elif section == "4.2":      # §4.2: centre (1.0, 0.075, 0), yaw 0-180, 100-200 kg/m^3
-            trials.append(Trial("bar", (0.15, 0.15, 0.50), rng.uniform(100, 200),
+            trials.append(Trial("bar", BAR_SIZE, rng.uniform(100, 200),
                                 rng.uniform(0, 180)))
         elif section == "4.3":      # §4.3: x 0.75-1.25, z -0.5-0.5, yaw 0-90, 100-500 kg/m^3
             trials.append(Trial("cube", (0.20,), rng.uniform(100, 500), rng.uniform(0, 90),

@@ -50,7 +50,7 @@ def plan(arm: np.ndarray) -> tuple:
 
 
 def trial_of(keyframes, w, yaw: float, density: float = DENSITY):
-    bar = world.Trial("bar", (0.15, 0.15, 0.50), density, yaw)       # §4.2's bar, m
+    bar = world.Trial("bar", grasp.BAR_SIZE, density, yaw)
     return grasp.run_trial(w, world.Keyframes(keyframes), bar, STEPS, REMOVE_AT)
 
 
