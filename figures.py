@@ -284,8 +284,12 @@ def ship(out_dir: Path, exp: str) -> Path:
     generation) to <out>/best-<exp>.npz, the controller the project ships."""
     best = None
     for path in sorted((out_dir / exp).glob("seed-*/genomes/gen-*.npz")):
-        with np.load(path) as f:
-            key = (float(f["test_success"]), int(f["generation"]))
+        try:
+            with np.load(path) as f:
+                key = (float(f["test_success"]), int(f["generation"]))
+        except Exception as e:
+            raise UsageError(f"{path}: not a readable genome file ({e}). Nothing was shipped; "
+                             f"restore it (git checkout) or move it away") from None
         if best is None or key > best[0]:
             best = (key, path)
     if best is None:

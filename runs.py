@@ -248,15 +248,16 @@ def row_problem(row: list, generation: int) -> str:
 
 def against_genome(row: list, genomes: Path) -> str:
     """What in a well-formed row disagrees with its generation's genome file, which records
-    the same best fitness and test success ('' if nothing, or if there is no such file)."""
+    the same best fitness and test success ('' if nothing, or if there is no such file or it
+    cannot be read: load_genome refuses a damaged genome file where one is used)."""
     path = genomes / f"gen-{int(row[0]):04d}.npz"
     if not path.exists():
         return ""
     try:
         with np.load(path) as f:
             fit, test = float(f["fitness"]), float(f["test_success"])
-    except Exception as e:
-        return f"its generation's genome file {path} is unreadable ({e})"
+    except Exception:
+        return ""
     if (f"{fit:.0f}", f"{test:.1f}") != (row[1], row[4]):
         return (f"best_fitness {row[1]} and test_success {row[4]}, where {path} records "
                 f"{fit:.0f} and {test:.1f}")

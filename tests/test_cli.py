@@ -404,3 +404,22 @@ def test_picture_makes_the_folder_it_is_asked_to_write_into(tmp_path):
     png = tmp_path / "not-yet" / "figure-3.png"
     proc = cli("--picture", png)
     assert png.stat().st_size > 0 and f"wrote {png}" in proc.stdout
+
+
+def test_ship_copies_the_best_test_success_and_on_a_tie_the_later_generation(tmp_path):
+    def genome(seed, generation, success):
+        folder = tmp_path / "4.2" / f"seed-{seed}" / "genomes"
+        folder.mkdir(parents=True, exist_ok=True)
+        np.savez(folder / f"gen-{generation:04d}.npz", test_success=success, generation=generation)
+    with pytest.raises(runs.UsageError, match="no genomes under"):
+        figures.ship(tmp_path, "4.2")
+    genome(1, 0, 5.0)
+    with pytest.raises(runs.UsageError, match="grasps only 5% of the test trials"):
+        figures.ship(tmp_path, "4.2")
+    genome(1, 7, 62.0), genome(2, 3, 62.0), genome(2, 9, 61.0)
+    figures.ship(tmp_path, "4.2")
+    with np.load(tmp_path / "best-4.2.npz") as f:
+        assert (float(f["test_success"]), int(f["generation"])) == (62.0, 7)
+    (tmp_path / "4.2" / "seed-2" / "genomes" / "gen-0003.npz").write_bytes(b"PK\x03\x04 cut")
+    with pytest.raises(runs.UsageError, match="gen-0003.npz: not a readable genome file"):
+        figures.ship(tmp_path, "4.2")
