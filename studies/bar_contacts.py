@@ -20,7 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import runs  # noqa: E402
-from studies import write_csv  # noqa: E402
+from studies import no_arguments, write_csv  # noqa: E402
 from studies.assignments import BAR_CONTROLLERS  # noqa: E402
 from world import (C_DISTANCE, C_LINK_A, C_POS_B, CONTACT_TOLERANCE, CYLINDER1,  # noqa: E402
                    CYLINDER2, FINGER1, FINGER2, FINGER_LINKS, PALM, PHALANX, World, half_turn)
@@ -142,4 +142,5 @@ def median(values) -> float:
 
 
 if __name__ == "__main__":
+    no_arguments(__doc__)
     main()

@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import world  # noqa: E402
-from studies import write_csv  # noqa: E402
+from studies import no_arguments, write_csv  # noqa: E402
 
 OUT = ROOT / "results" / "studies" / "bar_plans.csv"
 YAWS = (0.0, 15.0, 45.0, 75.0, 105.0, 135.0, 165.0)  # deg: SCRIPTED_BAR_GRASP's, then the
@@ -105,4 +105,5 @@ def main():
 
 
 if __name__ == "__main__":
+    no_arguments(__doc__)
     main()

@@ -17,7 +17,7 @@ import runs  # noqa: E402
 import figures  # noqa: E402
 import pictures  # noqa: E402
 from world import World, half_turn  # noqa: E402
-from studies import write_csv  # noqa: E402
+from studies import no_arguments, write_csv  # noqa: E402
 
 
 def main():
@@ -47,4 +47,5 @@ def main():
 
 
 if __name__ == "__main__":
+    no_arguments(__doc__)
     main()

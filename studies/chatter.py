@@ -20,7 +20,7 @@ sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from world import world_for  # noqa: E402
-from studies import write_csv  # noqa: E402
+from studies import no_arguments, write_csv  # noqa: E402
 
 GENOMES = [(3, 49), (5, 49), (7, 49), (8, 49),      # (seed, generation): no grasp in 50
            (1, 3), (1, 49), (2, 49)]                # before seed 1's first grasp; graspers
@@ -67,4 +67,5 @@ def main():
 
 
 if __name__ == "__main__":
+    no_arguments(__doc__)
     main()

@@ -24,7 +24,7 @@ sys.path.insert(0, str(ROOT))
 import numpy as np  # noqa: E402
 
 import world  # noqa: E402
-from studies import write_csv  # noqa: E402
+from studies import no_arguments, write_csv  # noqa: E402
 from studies.bar_plans import DENSITY, MOVED, OUT as PLANS, plan, trial_of  # noqa: E402
 
 OUT = ROOT / "results" / "studies" / "plan_coverage.csv"
@@ -109,4 +109,5 @@ def main():
 
 
 if __name__ == "__main__":
+    no_arguments(__doc__)
     main()

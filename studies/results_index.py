@@ -15,6 +15,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import runs  # noqa: E402
+from studies import no_arguments  # noqa: E402
 
 ABOUT = {   # what each folder is, in a few words (RESULTS.md has the rest)
     "4.1": "§4.1 as reported, under today's defaults (README, RESULTS.md); its generations "
@@ -109,4 +110,5 @@ genomes a study reads). The shipped controllers are `best-4.1.npz`, `best-4.2.np
 
 
 if __name__ == "__main__":
+    no_arguments(__doc__)
     main()

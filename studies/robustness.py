@@ -28,7 +28,7 @@ import ga  # noqa: E402
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from world import Keyframes, Physics, SCRIPTED_GRASP, SCRIPTED_PHYSICS, world_for  # noqa: E402
-from studies import write_csv  # noqa: E402
+from studies import no_arguments, write_csv  # noqa: E402
 
 ENGINE_THEN = dict(solver_iterations=50, near_pairs_only=False)   # the engine settings these
                                                                  # figures were measured with
@@ -85,4 +85,5 @@ def main():
 
 
 if __name__ == "__main__":
+    no_arguments(__doc__)
     main()

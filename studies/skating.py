@@ -20,7 +20,7 @@ ROOT = HERE.parent
 OUT = ROOT / "results" / "studies"
 sys.path.insert(0, str(ROOT))
 from world import Physics, Trial, World  # noqa: E402  (first: it silences PyBullet's banner)
-from studies import write_csv  # noqa: E402
+from studies import no_arguments, write_csv  # noqa: E402
 import pybullet  # noqa: E402
 
 PUSH = 0.5                      # m/s along +x, the speed of a brisk touch
@@ -70,4 +70,5 @@ def main():
 
 
 if __name__ == "__main__":
+    no_arguments(__doc__)
     main()

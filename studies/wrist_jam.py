@@ -20,7 +20,7 @@ sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from world import CONTACT_TOLERANCE, C_DISTANCE, C_LINK_B, FINGER_LINKS, Keyframes, Physics, SCRIPTED_GRASP, SCRIPTED_PHYSICS, WRIST, world_for  # noqa: E402
-from studies import write_csv  # noqa: E402
+from studies import no_arguments, write_csv  # noqa: E402
 
 ENGINE_THEN = dict(solver_iterations=50, near_pairs_only=False)   # the engine settings these
                                                                  # figures were measured with
@@ -83,4 +83,5 @@ def main():
 
 
 if __name__ == "__main__":
+    no_arguments(__doc__)
     main()

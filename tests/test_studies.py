@@ -4,6 +4,9 @@ import ast
 import csv
 import dataclasses
 import re
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
@@ -105,3 +108,17 @@ def test_plan_coverage_records_what_a_replay_of_each_plan_does(tmp_path):
     damaged.write_text("yaw,held_after_evaluations\n0.0,1\n")
     with pytest.raises(SystemExit, match="not bar_plans.py's table"):
         plan_coverage.read_plans(damaged)
+
+
+@pytest.mark.parametrize("script", sorted(
+    p.name for p in (Path(__file__).resolve().parents[1] / "studies").glob("*.py")
+    if "no_arguments(__doc__)" in p.read_text()))
+def test_a_study_that_takes_no_arguments_explains_itself_and_refuses_one(script):
+    """--help prints the docstring and a stray argument is refused, both before any work (a
+    study may run for many minutes and rewrite its committed CSV)."""
+    path = Path(__file__).resolve().parents[1] / "studies" / script
+    run = lambda *args: subprocess.run([sys.executable, str(path), *args], capture_output=True,
+                                       text=True, timeout=120)
+    helped, refused = run("--help"), run("--seeds", "3")
+    assert helped.returncode == 0 and ast.get_docstring(ast.parse(path.read_text())) in helped.stdout
+    assert refused.returncode == 1 and "takes no arguments (got --seeds 3)" in refused.stderr
