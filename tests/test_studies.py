@@ -6,6 +6,7 @@ import dataclasses
 import re
 import subprocess
 import sys
+import types
 from pathlib import Path
 
 import pytest
@@ -122,3 +123,22 @@ def test_a_study_that_takes_no_arguments_explains_itself_and_refuses_one(script)
     helped, refused = run("--help"), run("--seeds", "3")
     assert helped.returncode == 0 and ast.get_docstring(ast.parse(path.read_text())) in helped.stdout
     assert refused.returncode == 1 and "takes no arguments (got --seeds 3)" in refused.stderr
+
+
+def test_band_mutants_picks_missed_bars_inside_the_band_and_held_ones_outside(monkeypatch):
+    from studies import band_mutants
+    setup = types.SimpleNamespace(test_trials=100)      # all bar_sets reads of a Setup
+    low, high = band_mutants.MISSED_BAND
+    # a parent that holds every third bar, wherever it lies
+    monkeypatch.setattr(band_mutants, "held", lambda s, g, trials, w: [
+        round(t.density * 1000) % 3 == 0 for t in trials])
+    inside, outside = band_mutants.bar_sets(setup, None, None)
+    assert len(inside) == len(outside) == band_mutants.BARS
+    assert all(low <= t.yaw_deg < high and round(t.density * 1000) % 3 for t in inside)
+    assert all(not low <= t.yaw_deg < high and round(t.density * 1000) % 3 == 0 for t in outside)
+
+
+def test_band_mutants_says_what_it_takes():
+    from studies import band_mutants
+    with pytest.raises(SystemExit, match="expected nothing or 'fresh', got --seed 3"):
+        band_mutants.main(["--seed", "3"])

@@ -1,0 +1,136 @@
+"""Can one generation's children reach the band of bars their parent misses? (RESULTS.md,
+§4.2: each replication holds bars outside one band of about 60 deg of starting yaw.)
+
+For a §4.2 controller that misses the bars starting at yaw 0-60 deg, it makes MUTANTS
+children as §3.2 makes them (each bit replaced by a random one with probability 0.02) and
+runs each on two sets of test bars: the first BARS test bars at 0-60 the parent misses, and
+the first BARS at 60-180 it holds. A child that holds a bar of the first set has a second way
+of grasping within one generation's reach; how many of the second set it keeps says what that
+costs. Writes results/studies/band_mutants.csv (a row a child, the parent's own row first)
+and prints the counts (about 10 minutes a controller on one core).
+
+Then, since those bars are among the test bars, the parent and each child that held one of
+them are run on 100 bars they were never picked on (--test-seed 12345), counted in each 30
+deg band of starting yaw: results/studies/band_mutants_fresh.csv (a few minutes more).
+
+    python studies/band_mutants.py          # both
+    python studies/band_mutants.py fresh    # the second part again, from band_mutants.csv
+"""
+import csv
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+import figures  # noqa: E402
+import ga  # noqa: E402
+import grasp  # noqa: E402
+import runs  # noqa: E402
+from studies import write_csv  # noqa: E402
+from world import World  # noqa: E402
+
+CONTROLLERS = (("seed 3, gen 83", "results/4.2/seed-3/genomes/gen-0083.npz"),
+               ("seed 1, gen 98", "results/4.2/seed-1/genomes/gen-0098.npz"))
+MUTANTS = 100                   # children of each controller
+BARS = 10                       # test bars in each set
+MISSED_BAND = (0.0, 60.0)       # starting yaw, deg: the band both controllers miss (exercise 7)
+FRESH_SEED = 12345              # the bars of the second part: --test-seed 12345
+OUT = ROOT / "results" / "studies" / "band_mutants.csv"
+FRESH = ROOT / "results" / "studies" / "band_mutants_fresh.csv"
+
+
+def held(setup, genome, trials, w) -> list:
+    """Whether `genome` holds (A7) each of `trials`, in `setup`'s world."""
+    net = grasp.controller_for(setup, genome)
+    outcomes = []
+    for trial in trials:
+        net.reset()
+        outcomes.append(grasp.run_trial(w, net, trial, setup.steps, setup.remove_at,
+                                        setup.experiment.sensors).gp(setup.gp))
+    return outcomes
+
+
+def bar_sets(setup, genome, w) -> tuple:
+    """The first BARS test bars in the missed band the parent misses, and the first BARS
+    outside it that the parent holds."""
+    inside, outside = [], []
+    for trial in grasp.test_trials("4.2", setup.test_trials):
+        in_band = MISSED_BAND[0] <= trial.yaw_deg < MISSED_BAND[1]
+        wanted, kept = (inside, 0) if in_band else (outside, 1)
+        if len(wanted) < BARS and held(setup, genome, [trial], w)[0] == kept:
+            wanted.append(trial)
+        if len(inside) == len(outside) == BARS:
+            return inside, outside
+    raise SystemExit(f"fewer than {BARS} test bars in each set: {len(inside)}, {len(outside)}")
+
+
+def family(path) -> tuple:
+    """(setup, parent genome, its MUTANTS children) of the controller saved at `path`."""
+    genome, saved = runs.load_genome(ROOT / path)
+    children = ga.mutate(np.repeat(genome[None], MUTANTS, axis=0), np.random.default_rng(42),
+                         ga.GA.mutation)
+    return grasp.setup_from_dict(saved), genome, children
+
+
+def children_part():
+    rows = []
+    for name, path in CONTROLLERS:
+        setup, genome, children = family(path)
+        w = World(setup.physics)
+        inside, outside = bar_sets(setup, genome, w)
+        for k, child in enumerate([genome, *children]):
+            rows.append(dict(controller=name, child=k - 1, bits_changed=int((child != genome).sum()),
+                             missed_band_held=sum(held(setup, child, inside, w)),
+                             held_band_kept=sum(held(setup, child, outside, w))))
+            print(rows[-1], flush=True)
+        mine = [r for r in rows if r["controller"] == name and r["child"] >= 0]
+        reach = [r for r in mine if r["missed_band_held"]]
+        print(f"{name}: {len(reach)} of {MUTANTS} children hold a bar of the {BARS} at yaw "
+              f"{MISSED_BAND[0]:.0f}-{MISSED_BAND[1]:.0f} it misses (keeping "
+              f"{', '.join(str(r['held_band_kept']) for r in reach) or '-'} of the {BARS} it "
+              f"holds); {sum(r['held_band_kept'] == BARS for r in mine)} keep all {BARS}, "
+              f"{sum(r['held_band_kept'] == 0 for r in mine)} none", flush=True)
+    write_csv(OUT, rows)
+    print(f"wrote {OUT.relative_to(ROOT)}")
+
+
+def fresh_part():
+    """The parent and every child that held a missed bar, on 100 bars of FRESH_SEED."""
+    if not OUT.exists():
+        raise SystemExit(f"{OUT.relative_to(ROOT)} is missing: run python studies/band_mutants.py")
+    with open(OUT, newline="") as f:
+        measured = list(csv.DictReader(f))
+    trials = grasp.test_trials("4.2", 100, FRESH_SEED)
+    rows = []
+    for name, path in CONTROLLERS:
+        setup, genome, children = family(path)
+        w = World(setup.physics)
+        chosen = [int(r["child"]) for r in measured if r["controller"] == name
+                  and (r["child"] == "-1" or int(r["missed_band_held"]) > 0)]
+        for k in chosen:
+            outcomes = held(setup, genome if k < 0 else children[k], trials, w)
+            bands = figures.yaw_bands(zip((t.yaw_deg for t in trials), outcomes))
+            rows.append(dict(controller=name, child=k, held_of_100=sum(outcomes),
+                             by_starting_yaw=" ".join(f"{got}/{total}" for got, total in bands)))
+            print(rows[-1], flush=True)
+    write_csv(FRESH, rows)
+    print(f"wrote {FRESH.relative_to(ROOT)}")
+
+
+def main(argv):
+    if argv and argv[0] in ("-h", "--help"):
+        print(__doc__)
+    elif argv == ["fresh"]:
+        fresh_part()
+    elif argv:
+        raise SystemExit(f"studies/band_mutants.py: expected nothing or 'fresh', got "
+                         f"{' '.join(argv)}")
+    else:
+        children_part()
+        fresh_part()
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
