@@ -29,6 +29,7 @@ import ga  # noqa: E402
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from studies import write_csv  # noqa: E402
+from studies.assignments import outcomes  # noqa: E402
 from world import World  # noqa: E402
 
 CONTROLLERS = (("seed 3, gen 83", "results/4.2/seed-3/genomes/gen-0083.npz"),
@@ -43,13 +44,8 @@ FRESH = ROOT / "results" / "studies" / "band_mutants_fresh.csv"
 
 def held(setup, genome, trials, w) -> list:
     """Whether `genome` holds (A7) each of `trials`, in `setup`'s world."""
-    net = grasp.controller_for(setup, genome)
-    outcomes = []
-    for trial in trials:
-        net.reset()
-        outcomes.append(grasp.run_trial(w, net, trial, setup.steps, setup.remove_at,
-                                        setup.experiment.sensors).gp(setup.gp))
-    return outcomes
+    make = lambda: grasp.controller_for(setup, genome)
+    return [out.gp(setup.gp) for out in outcomes(setup, make, trials, w)]
 
 
 def bar_sets(setup, genome, w) -> tuple:
