@@ -40,7 +40,7 @@ def whole(low: int):
 
 
 positive = whole(1)
-non_negative = whole(0)         # seeds: NumPy's generators take 0 and up
+non_negative = whole(0)         # seeds (NumPy's generators take 0 and up), trial indices
 
 
 def finite(text: str) -> float:
@@ -174,7 +174,7 @@ def parser() -> argparse.ArgumentParser:
                    "of a genome (Figures 5, 8), saved as a PNG in --out")
     g.add_argument("--trajectory", type=Path, metavar="FILE", help="Figure 11: the hand's x-z "
                    "path of a §4.3 genome, saved as a PNG in --out")
-    g.add_argument("--trial-index", type=int, metavar="K", help="one test trial only: the "
+    g.add_argument("--trial-index", type=non_negative, metavar="K", help="one test trial only: the "
                    "one --snapshots films (default 0), or the one --replay runs")
     g.add_argument("--picture", type=Path, metavar="PNG", help="draw the arm in its initial "
                    "posture beside a cube (the counterpart of Figure 3)")

@@ -13,7 +13,7 @@ import numpy as np
 import pybullet
 
 import grasp
-from runs import load_genome
+from runs import UsageError, load_genome
 from world import BASE_POSITION, Physics, Trial, World
 
 
@@ -78,7 +78,10 @@ def snapshots(path, out_png: Path, trial_index: int = 0, frames: int = 8) -> Pat
     """Figures 5 and 8: eight frames of one of a saved genome's test trials."""
     genome, saved = load_genome(path)
     setup = grasp.setup_from_dict(saved)
-    trial = grasp.test_trials(setup.exp, max(setup.test_trials, trial_index + 1))[trial_index]
+    if not 0 <= trial_index < setup.test_trials:
+        raise UsageError(f"--trial-index {trial_index}: there are {setup.test_trials} test trials, "
+                         f"0 to {setup.test_trials - 1}")
+    trial = grasp.test_trials(setup.exp, setup.test_trials)[trial_index]
     return film(setup.physics, grasp.controller_for(setup, genome), trial, setup.steps,
                 setup.remove_at, setup.experiment.sensors, out_png, frames)
 
