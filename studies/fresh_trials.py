@@ -22,17 +22,30 @@ SEEDS = (12345, 777)        # the fresh draws: 100 trials each, never seen in ev
 
 
 CSV = ROOT / "results" / "studies" / "fresh_trials.csv"
+COLUMNS = ["exp", "fixed_test_set"] + [f"seed_{seed}" for seed in SEEDS]
+
+
+def kept_rows():
+    """The rows already measured, by experiment; a file edited out of shape is refused."""
+    if not CSV.exists():
+        return {}
+    with open(CSV, newline="") as f:
+        reader = csv.DictReader(f)
+        if reader.fieldnames != COLUMNS:
+            raise SystemExit(f"{CSV.relative_to(ROOT)}: columns {reader.fieldnames}, expected "
+                             f"{COLUMNS}; move it aside to measure every controller again")
+        return {row["exp"]: row for row in reader}
 
 
 def main(exps):
+    if {"-h", "--help"} & set(exps):
+        print(__doc__)
+        return
     unknown = sorted(set(exps) - set(grasp.EXPERIMENTS))
     if unknown:
         raise SystemExit(f"unknown experiment {', '.join(unknown)}: expected any of "
                          f"{', '.join(grasp.EXPERIMENTS)}")
-    kept = {}
-    if CSV.exists():
-        with open(CSV, newline="") as f:
-            kept = {row["exp"]: row for row in csv.DictReader(f)}
+    kept = kept_rows()
     rows = []
     for exp in grasp.EXPERIMENTS:
         if exp not in exps and exp in kept:

@@ -142,3 +142,21 @@ def test_band_mutants_says_what_it_takes():
     from studies import band_mutants
     with pytest.raises(SystemExit, match="expected nothing or 'fresh', got --seed 3"):
         band_mutants.main(["--seed", "3"])
+
+
+def test_fresh_trials_explains_itself_and_refuses_a_damaged_table_before_any_work(
+        tmp_path, monkeypatch, capsys):
+    from studies import fresh_trials
+    fresh_trials.main(["--help"])
+    assert "python studies/fresh_trials.py 4.1" in capsys.readouterr().out
+    with pytest.raises(SystemExit, match="unknown experiment 4.9: expected any of 4.1, 4.2, 4.3"):
+        fresh_trials.main(["4.9"])
+    table = tmp_path / "fresh_trials.csv"
+    damaged = "experiment,fixed_test_set\n4.1,100\n"
+    table.write_text(damaged)
+    monkeypatch.setattr(fresh_trials, "CSV", table)
+    monkeypatch.setattr(fresh_trials, "ROOT", tmp_path)
+    monkeypatch.setattr(fresh_trials.runs, "load_genome", lambda path: pytest.fail("measured"))
+    with pytest.raises(SystemExit, match=r"columns \['experiment', 'fixed_test_set'\], expected"):
+        fresh_trials.main(["4.2"])
+    assert table.read_text() == damaged
