@@ -29,15 +29,13 @@ import ga  # noqa: E402
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from studies import write_csv  # noqa: E402
-from studies.assignments import outcomes  # noqa: E402
+from studies.assignments import BAR_CONTROLLERS, FRESH_SEED, outcomes  # noqa: E402
 from world import World  # noqa: E402
 
-CONTROLLERS = (("seed 3, gen 83", "results/4.2/seed-3/genomes/gen-0083.npz"),
-               ("seed 1, gen 98", "results/4.2/seed-1/genomes/gen-0098.npz"))
+CONTROLLERS = (BAR_CONTROLLERS[2], BAR_CONTROLLERS[0])   # seeds 3 and 1: the two best (exercise 7)
 MUTANTS = 100                   # children of each controller
 BARS = 10                       # test bars in each set
 MISSED_BAND = (0.0, 60.0)       # starting yaw, deg: the band both controllers miss (exercise 7)
-FRESH_SEED = 12345              # the bars of the second part: --test-seed 12345
 OUT = ROOT / "results" / "studies" / "band_mutants.csv"
 FRESH = ROOT / "results" / "studies" / "band_mutants_fresh.csv"
 
@@ -54,8 +52,8 @@ def bar_sets(setup, genome, w) -> tuple:
     inside, outside = [], []
     for trial in grasp.test_trials("4.2", setup.test_trials):
         in_band = MISSED_BAND[0] <= trial.yaw_deg < MISSED_BAND[1]
-        wanted, kept = (inside, 0) if in_band else (outside, 1)
-        if len(wanted) < BARS and held(setup, genome, [trial], w)[0] == kept:
+        wanted, parent_holds = (inside, False) if in_band else (outside, True)
+        if len(wanted) < BARS and held(setup, genome, [trial], w)[0] == parent_holds:
             wanted.append(trial)
         if len(inside) == len(outside) == BARS:
             return inside, outside
@@ -106,9 +104,9 @@ def fresh_part():
         chosen = [int(r["child"]) for r in measured if r["controller"] == name
                   and (r["child"] == "-1" or int(r["missed_band_held"]) > 0)]
         for k in chosen:
-            outcomes = held(setup, genome if k < 0 else children[k], trials, w)
-            bands = figures.yaw_bands(zip((t.yaw_deg for t in trials), outcomes))
-            rows.append(dict(controller=name, child=k, held_of_100=sum(outcomes),
+            got = held(setup, genome if k < 0 else children[k], trials, w)
+            bands = figures.yaw_bands(zip((t.yaw_deg for t in trials), got))
+            rows.append(dict(controller=name, child=k, held_of_100=sum(got),
                              by_starting_yaw=" ".join(f"{got}/{total}" for got, total in bands)))
             print(rows[-1], flush=True)
     write_csv(FRESH, rows)

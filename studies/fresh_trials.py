@@ -19,8 +19,6 @@ import runs  # noqa: E402
 from studies import write_csv  # noqa: E402
 
 SEEDS = (12345, 777)        # the fresh draws: 100 trials each, never seen in evolution
-
-
 CSV = ROOT / "results" / "studies" / "fresh_trials.csv"
 COLUMNS = ["exp", "fixed_test_set"] + [f"seed_{seed}" for seed in SEEDS]
 
