@@ -21,7 +21,7 @@ import pybullet
 import grasp
 import runs
 from runs import UsageError, load_genome
-from pictures import picture, snapshots
+from pictures import check_trial_index, picture, snapshots
 from world import Trial, World, half_turn
 
 
@@ -62,8 +62,7 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=runs.say,
     seed = grasp.TEST_SEED if test_seed is None else test_seed
     trials = list(enumerate(grasp.test_trials(setup.exp, max(n, setup.test_trials), seed)[:n]))
     if only is not None:
-        if not 0 <= only < n:
-            raise UsageError(f"--trial-index {only}: there are {n} test trials, 0 to {n - 1}")
+        check_trial_index(only, n)
         trials, n = trials[only:only + 1], 1
     if shift:
         trials = [(k, dataclasses.replace(t, x=t.x + shift[0], z=t.z + shift[1])) for k, t in trials]

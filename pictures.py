@@ -74,13 +74,17 @@ def framing(points, away=SNAPSHOT_VIEW, nearest: float = 2.0) -> dict:
     return dict(eye=tuple(eye), target=tuple(centre), up=(0.0, 1.0, 0.0))
 
 
+def check_trial_index(k: int, n: int) -> None:
+    """--trial-index K picks one of n test trials: refuse any other K, saying which exist."""
+    if not 0 <= k < n:
+        raise UsageError(f"--trial-index {k}: there are {n} test trials, 0 to {n - 1}")
+
+
 def snapshots(path, out_png: Path, trial_index: int = 0, frames: int = 8) -> Path:
     """Figures 5 and 8: eight frames of one of a saved genome's test trials."""
     genome, saved = load_genome(path)
     setup = grasp.setup_from_dict(saved)
-    if not 0 <= trial_index < setup.test_trials:
-        raise UsageError(f"--trial-index {trial_index}: there are {setup.test_trials} test trials, "
-                         f"0 to {setup.test_trials - 1}")
+    check_trial_index(trial_index, setup.test_trials)
     trial = grasp.test_trials(setup.exp, setup.test_trials)[trial_index]
     return film(setup.physics, grasp.controller_for(setup, genome), trial, setup.steps,
                 setup.remove_at, setup.experiment.sensors, out_png, frames)

@@ -179,6 +179,8 @@ def test_bad_genome_files_are_refused(run_dir, tmp_path):
      "--trial-index: expected a number of at least 0, got -3"),
     (["--snapshots", ROOT / "results" / "best-4.1.npz", "--trial-index", "100"],
      "--trial-index 100: there are 100 test trials, 0 to 99"),
+    (["--replay", ROOT / "results" / "best-4.1.npz", "--test-trials", "10", "--trial-index", "10"],
+     "--trial-index 10: there are 10 test trials, 0 to 9"),
     (["--exp", "4.1", "--population", "12"], "use a multiple of 5"),
     (["--exp", "4.1", "--friction", "-1"], "--friction: expected a number at least 0, got -1"),
     (["--exp", "4.1", "--motor-gain", "0"], "--motor-gain: expected a number above 0, got 0"),
