@@ -160,3 +160,34 @@ def test_fresh_trials_explains_itself_and_refuses_a_damaged_table_before_any_wor
     with pytest.raises(SystemExit, match=r"columns \['experiment', 'fixed_test_set'\], expected"):
         fresh_trials.main(["4.2"])
     assert table.read_text() == damaged
+
+
+def test_regions_counts_each_trial_in_one_band_of_each_axis_edges_included():
+    from studies import regions
+    rows = [{"x": 0.75, "z": -0.5, "held": 1}, {"x": 0.875, "z": 0.0, "held": 0},
+            {"x": 1.1249, "z": 0.25, "held": 1}, {"x": 1.25, "z": 0.5, "held": 1}]
+    xs = regions.band_counts(rows, "x", regions.X_BANDS)
+    zs = regions.band_counts(rows, "z", regions.Z_BANDS)
+    assert list(xs.values()) == [(1, 1), (1, 2), (1, 1)]
+    assert list(zs.values()) == [(1, 1), (0, 1), (2, 2)]
+    assert regions.centre_counts(rows) == (0, 1)
+
+
+def test_regions_refuses_a_missing_file_another_experiment_and_a_damaged_table(
+        tmp_path, monkeypatch):
+    from studies import regions
+    with pytest.raises(SystemExit, match="no such genome file"):
+        regions.main([str(tmp_path / "gone.npz")])
+    with pytest.raises(SystemExit, match="expected one genome file, got 2 arguments"):
+        regions.main(["a.npz", "b.npz"])
+    shipped = Path(__file__).resolve().parents[1] / "results" / "best-4.1.npz"
+    with pytest.raises(SystemExit, match="is a §4.1 genome; the bands are §4.3's area"):
+        regions.main([str(shipped)])
+    table = tmp_path / "regions.csv"
+    monkeypatch.setattr(regions, "CSV", table)
+    monkeypatch.setattr(regions, "ROOT", tmp_path)
+    table.write_text("genome,x,held\na.npz,1.0,1\n")
+    with pytest.raises(SystemExit, match=r"columns \['genome', 'x', 'held'\], expected"):
+        regions.kept_rows("b.npz")
+    table.write_text(",".join(regions.COLUMNS) + "\na.npz,2004,0,1.0,0.0,1\nb.npz,2004,0,1.0,0.0,0\n")
+    assert [row["genome"] for row in regions.kept_rows("b.npz")] == ["a.npz"]
