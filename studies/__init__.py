@@ -13,6 +13,18 @@ def write_csv(path, rows) -> None:
         writer.writerows(rows)
 
 
+def read_table(path, columns: list, shown: str, fix: str) -> list:
+    """The rows (dicts) of the CSV file `path`, none if it is missing. A table whose columns
+    are not `columns` (edited out of shape) is refused, named `shown`, saying `fix`."""
+    if not path.exists():
+        return []
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        if reader.fieldnames != columns:
+            raise SystemExit(f"{shown}: columns {reader.fieldnames}, expected {columns}; {fix}")
+        return list(reader)
+
+
 def no_arguments(doc: str) -> None:
     """For a study that takes no arguments: print its docstring for -h or --help, and refuse
     anything else before it starts work (some run for many minutes and rewrite their CSV)."""

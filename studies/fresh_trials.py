@@ -7,7 +7,6 @@ repository root (a few minutes on one core):
     python studies/fresh_trials.py          # all three
     python studies/fresh_trials.py 4.1      # one controller's row again, the others kept
 """
-import csv
 import sys
 from functools import partial
 from pathlib import Path
@@ -16,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import runs  # noqa: E402
-from studies import write_csv  # noqa: E402
+from studies import read_table, write_csv  # noqa: E402
 
 SEEDS = (12345, 777)        # the fresh draws: 100 trials each, never seen in evolution
 CSV = ROOT / "results" / "studies" / "fresh_trials.csv"
@@ -25,14 +24,9 @@ COLUMNS = ["exp", "fixed_test_set"] + [f"seed_{seed}" for seed in SEEDS]
 
 def kept_rows():
     """The rows already measured, by experiment; a file edited out of shape is refused."""
-    if not CSV.exists():
-        return {}
-    with open(CSV, newline="") as f:
-        reader = csv.DictReader(f)
-        if reader.fieldnames != COLUMNS:
-            raise SystemExit(f"{CSV.relative_to(ROOT)}: columns {reader.fieldnames}, expected "
-                             f"{COLUMNS}; move it aside to measure every controller again")
-        return {row["exp"]: row for row in reader}
+    rows = read_table(CSV, COLUMNS, str(CSV.relative_to(ROOT)),
+                      "move it aside to measure every controller again")
+    return {row["exp"]: row for row in rows}
 
 
 def main(exps):

@@ -4,14 +4,13 @@
 genome on its 100 fixed test trials and on 100 fresh ones (--test-seed 12345), and counts
 the cubes it held by band: the area's near edge, middle and far edge in x, and its two
 sides and middle in z (each edge band a quarter of the area's width), and in the centre
-(the middle band of both). It prints the table
-and writes one row a trial to results/studies/regions.csv, where the rows of other genomes
-measured before are kept (a genome measured again replaces its own). Run from the
-repository root (a few minutes on one core):
+(the middle band of both). It prints the table and writes one row a trial to
+results/studies/regions.csv, where the rows of other genomes measured before are kept (a
+genome measured again replaces its own). Run from the repository root (a few minutes on
+one core):
 
     python studies/regions.py results/4.3/seed-2/genomes/gen-0053.npz
 """
-import csv
 import sys
 from pathlib import Path
 
@@ -19,14 +18,15 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import runs  # noqa: E402
-from studies import write_csv  # noqa: E402
+from studies import read_table, write_csv  # noqa: E402
 
 CSV = ROOT / "results" / "studies" / "regions.csv"
 COLUMNS = ["genome", "test_seed", "trial", "x", "z", "held"]
 SEEDS = (grasp.TEST_SEED, 12345)     # the fixed test trials, then 100 fresh ones
-X_BANDS = {"x near (0.75-0.875 m)": (0.75, 0.875), "x middle (0.875-1.125 m)": (0.875, 1.125),
+X_MIDDLE, Z_MIDDLE = (0.875, 1.125), (-0.25, 0.25)    # §4.3's area less a quarter at each edge
+X_BANDS = {"x near (0.75-0.875 m)": (0.75, 0.875), "x middle (0.875-1.125 m)": X_MIDDLE,
            "x far (1.125-1.25 m)": (1.125, 1.25)}
-Z_BANDS = {"z side (-0.5 to -0.25 m)": (-0.5, -0.25), "z middle (-0.25-0.25 m)": (-0.25, 0.25),
+Z_BANDS = {"z side (-0.5 to -0.25 m)": (-0.5, -0.25), "z middle (-0.25-0.25 m)": Z_MIDDLE,
            "z side (0.25-0.5 m)": (0.25, 0.5)}
 
 
@@ -43,7 +43,7 @@ def band_counts(rows, key: str, bands: dict) -> dict:
 
 def centre_counts(rows) -> tuple:
     """(held, trials) of `rows` in the middle band of both x and z: the area's central quarter."""
-    (xlo, xhi), (zlo, zhi) = X_BANDS["x middle (0.875-1.125 m)"], Z_BANDS["z middle (-0.25-0.25 m)"]
+    (xlo, xhi), (zlo, zhi) = X_MIDDLE, Z_MIDDLE
     inside = [r for r in rows if xlo <= r["x"] < xhi and zlo <= r["z"] < zhi]
     return sum(r["held"] for r in inside), len(inside)
 
@@ -51,14 +51,9 @@ def centre_counts(rows) -> tuple:
 def kept_rows(name: str) -> list:
     """The rows of genomes other than `name` already measured; a table edited out of shape
     is refused before any work."""
-    if not CSV.exists():
-        return []
-    with open(CSV, newline="") as f:
-        reader = csv.DictReader(f)
-        if reader.fieldnames != COLUMNS:
-            raise SystemExit(f"{CSV.relative_to(ROOT)}: columns {reader.fieldnames}, expected "
-                             f"{COLUMNS}; move it aside to start the table again")
-        return [row for row in reader if row["genome"] != name]
+    rows = read_table(CSV, COLUMNS, str(CSV.relative_to(ROOT)),
+                      "move it aside to start the table again")
+    return [row for row in rows if row["genome"] != name]
 
 
 def measure(name: str, genome, setup) -> list:
