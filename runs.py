@@ -186,7 +186,8 @@ def read_checkpoint(folder: Path, setup, note: bool = True):
     """(generation, population) to resume from, or None for a fresh run. The checkpoint,
     config.json and stats.csv are checked against the command and against each other; a
     record of other settings, or a damaged one, is refused before anything is touched.
-    `note`: say so when newer code resumes the run (the replication says it, not the plan)."""
+    `note`: say so when newer code resumes the run (the replication says it, not the plan;
+    a finished run resumes nothing, so it is not noted)."""
     path = folder / "checkpoint.npz"
     config = read_config(folder)
     if config is not None:
@@ -219,7 +220,7 @@ def read_checkpoint(folder: Path, setup, note: bool = True):
                          f"checkpoint is at generation {generation}: the record is incomplete. "
                          f"Nothing was changed. Restore stats.csv, or pass --fresh to start over.")
     mine = setup_dict(setup)
-    if note and saved.get("code_version") != mine["code_version"]:
+    if note and generation < setup.generations and saved.get("code_version") != mine["code_version"]:
         print(f"note: {folder} was started by code version {saved.get('code_version')}, this is "
               f"{mine['code_version']}; the resumed numbers may differ from an uninterrupted run")
     return generation, population

@@ -164,19 +164,27 @@ def test_more_generations_continue_a_run_to_the_numbers_of_a_longer_one(done, tm
                       "not cut short")
 
 
-def test_newer_code_resuming_a_run_is_noted_once(done, tmp_path):
-    run = copy_of(done, tmp_path)
-    checkpoint = run / "4.1" / "seed-1" / "checkpoint.npz"
+def as_if_older_code_wrote(checkpoint: Path):
     with np.load(checkpoint) as f:
         saved = dict(f)
     setup = json.loads(str(saved["setup"]))
-    setup["code_version"] = "0123456789ab"            # as if older code had written it
+    setup["code_version"] = "0123456789ab"
     saved["setup"] = json.dumps(setup)
     np.savez(checkpoint, **saved)
+
+
+def test_newer_code_resuming_a_run_is_noted_once(done, tmp_path):
+    run = copy_of(done, tmp_path)
+    checkpoint = run / "4.1" / "seed-1" / "checkpoint.npz"
+    as_if_older_code_wrote(checkpoint)
     proc = cli(*resume(run, 3))
     assert proc.returncode == 0, proc.stderr
     output = proc.stdout + proc.stderr
     assert output.count("was started by code version 0123456789ab") == 1, output
+    as_if_older_code_wrote(checkpoint)                  # finished: a rerun resumes nothing
+    finished = cli(*resume(run, 3))
+    assert finished.returncode == 0 and "already complete" in finished.stdout, finished.stderr
+    assert "was started by code version" not in finished.stdout + finished.stderr
 
 
 def test_more_workers_than_cores_is_noted(done, tmp_path):
