@@ -1,7 +1,7 @@
 """How wide a band of bar orientations does one fixed behaviour hold? Each open-loop plan
 that studies/bar_plans.py found for one yaw (results/studies/bar_plans.csv) is replayed on
 §4.2 bars at every 5 deg of starting yaw, 0-175, at the middle density (150 kg/m^3), in
-today's default world. An evolved §4.2 controller misses one band of about 60 deg
+§4.2's world (base twist 210). An evolved §4.2 controller misses one band of about 60 deg
 (RESULTS.md, §4.2): if one plan, which senses nothing, holds a band that wide, then covering
 the half turn takes only a few behaviours, and the question is whether a controller can
 choose among them by what it senses. Then, to ask whether a wider single movement is near, a
@@ -25,7 +25,8 @@ import numpy as np  # noqa: E402
 
 import world  # noqa: E402
 from studies import no_arguments, write_csv  # noqa: E402
-from studies.bar_plans import DENSITY, MOVED, OUT as PLANS, plan, trial_of  # noqa: E402
+from studies.bar_plans import (DENSITY, EXPERIMENT, MOVED, OUT as PLANS, plan,  # noqa: E402
+                               trial_of)
 
 OUT = ROOT / "results" / "studies" / "plan_coverage.csv"
 YAWS = [5.0 * k for k in range(36)]     # deg, the half turn every 5 deg
@@ -49,7 +50,7 @@ def read_plans(path: Path = PLANS) -> dict:
 
 def coverage(plans: dict, yaws=YAWS, w=None, searched: int = 0) -> list:
     """A row per plan and starting yaw: whether the plan holds that bar after the plane goes."""
-    w = w or world.World(world.Physics())
+    w = w or world.World(EXPERIMENT.physics())
     return [dict(plan_for_yaw=found_for, searched=searched, yaw=yaw,
                  held=int(trial_of(keyframes, w, yaw, DENSITY).gp("held")))
             for found_for, keyframes in plans.items() for yaw in yaws]
@@ -87,7 +88,7 @@ def widen(keyframes, w, seed: int, mutants: int = MUTANTS):
 
 def main():
     plans = read_plans()
-    w = world.World(world.Physics())
+    w = world.World(EXPERIMENT.physics())
     rows = coverage(plans, w=w)
     widest = sorted(held_yaws(rows).items(), key=lambda kv: -len(kv[1]))[:2]
     for (found_for, _), _ in widest:

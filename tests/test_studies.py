@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 import figures
-from studies import assignments, bar_contacts, bar_plans, plan_coverage, probe
+from studies import assignments, bar_contacts, bar_plans, cube_plans, plan_coverage, probe
 from world import Physics, Trial, World
 
 
@@ -85,11 +85,35 @@ def test_bar_plans_moves_only_the_arm_and_its_recorded_plans_hold_their_bars():
         assert all(a <= hi for a, (_, hi) in zip(angles, bar_plans.world.JOINT_RANGES_DEG))
     assert keyframes[3][1][:6] == keyframes[2][1][:6]     # the arm waits while the hand closes
     rows = {float(r["yaw"]): r for r in csv.DictReader(open(bar_plans.OUT))}
-    w = World(Physics())
+    w = World(bar_plans.EXPERIMENT.physics())           # §4.2's world, base twist 210
     for yaw in (15.0, 45.0):            # the bands the evolved controllers miss (RESULTS.md, §4.2)
         assert int(rows[yaw]["held_after_evaluations"]) >= 0
         out = bar_plans.trial_of(ast.literal_eval(rows[yaw]["plan"]), w, yaw)
         assert out.gp("held") == 1 and out.height >= 0.25
+
+
+def test_find_tries_each_start_in_turn_and_counts_every_evaluation_spent():
+    calls = []
+
+    def search_from(arm, seed):                 # holds only from start "b", its second search
+        calls.append((arm, seed))
+        if (arm, seed) == ("B", 4):
+            return f"arm {arm}/{seed}", 0.0, 7
+        return f"fail {seed}", 0.0, -1
+    assert bar_plans.find(search_from, [("a", "A"), ("b", "B")], 3, 100) == ("arm B/4", 407, "b")
+    assert calls == [("A", 0), ("A", 1), ("A", 2), ("B", 3), ("B", 4)]
+    assert bar_plans.find(search_from, [("a", "A")], 2, 100) == ("fail 1", -1, None)
+
+
+def test_cube_plans_recorded_plans_hold_their_cubes_in_the_43_world():
+    rows = list(csv.DictReader(open(cube_plans.OUT)))
+    assert {(float(r["x"]), float(r["z"])) for r in rows} == set(cube_plans.PLACES)
+    held = [r for r in rows if int(r["held_after_evaluations"]) >= 0]
+    assert held, "no plan held: the study's claim would rest on nothing"
+    w = World(cube_plans.EXPERIMENT.physics())                  # base twist 195
+    for r in (held[0], held[-1]):
+        out = cube_plans.trial_of(ast.literal_eval(r["plan"]), w, float(r["x"]), float(r["z"]))
+        assert out.gp("held") == 1
 
 
 def test_plan_coverage_records_what_a_replay_of_each_plan_does(tmp_path):
