@@ -114,8 +114,8 @@ def main():
         # the yaw before's plan first; if none holds from it, the nearest plan found so far
         # round the half turn (for 165 deg: 0, 15 deg away)
         nearest = sorted(held_arms, key=lambda y: min(abs(y - yaw), 180 - abs(y - yaw)))
-        starts = [start] + [(f"yaw {y:.0f}", held_arms[y]) for y in nearest[:1]
-                            if f"yaw {y:.0f}" != start[0]]
+        starts = [start] + [(f"yaw {y:.0f}", held_arms[y]) for y in nearest
+                            if f"yaw {y:.0f}" != start[0]][:1]
         arm, spent, found_from = find(lambda s, seed: search(yaw, w, s, seed), starts)
         if spent >= 0:
             held_arms[yaw] = arm

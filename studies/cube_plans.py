@@ -1,16 +1,17 @@
-"""Can this arm grasp a §4.3 cube anywhere in the area? The evolved §4.3 controllers hold
-most cubes near the area's middle and few near its x edges (RESULTS.md, §4.3). For the
-middle of each band that studies/regions.py counts (x near, middle, far; z side, middle,
-side) and for the area's four corners, a short random search (bar_plans.climb, as for the
-bars) finds an open-loop plan (world.Keyframes, no sensing) that lifts a 20 cm cube there
-and holds it after the plane goes, in §4.3's world (gravity 0.25, base twist 195). The
-first search starts from world.SCRIPTED_GRASP (made for a cube at x 1.0 m, z 0); each of the
-others from the plan found for its neighbour nearer the middle, and, where none of three
-searches from it holds, three more from the nearest plan found so far. Each plan found is then
-tried on cubes at the same place at yaw 0, 45 and 90 deg and at §4.3's lightest and heaviest
-density. Not a controller: a plan that knows where the cube is, and so the test of whether
-the edges the evolved controllers miss are within this arm's reach. Writes
-results/studies/cube_plans.csv (10-40 minutes on one core):
+"""Can this arm grasp a §4.3 cube anywhere in the area? The evolved §4.3 controllers hold most
+cubes near the area's middle and few near its x edges (RESULTS.md, §4.3). For the middle of
+each band that studies/regions.py counts (x near, middle, far; z side, middle, side) and for
+the area's four corners, a short random search (bar_plans.climb, as for the bars) finds an
+open-loop plan (world.Keyframes, no sensing) that lifts a 20 cm cube there and holds it
+after the plane goes, in §4.3's world (gravity 0.25, base twist 195). The first search
+starts from world.SCRIPTED_GRASP (made for a cube at x 1.0 m, z 0); each of the others from
+the plan found for its neighbour nearer the middle, and, where none of three searches from
+it holds, three more from the nearest plan found so far (from that one only where the
+neighbour found none). Each plan found is then tried on cubes at the same place at yaw 0, 45
+and 90 deg and at §4.3's lightest and heaviest density. Not a controller: a plan that knows
+where the cube is, and so the test of whether the edges the evolved controllers miss are
+within this arm's reach. Writes results/studies/cube_plans.csv (about 40 minutes on one core
+that shares the machine with a run):
 
     python studies/cube_plans.py
 """
@@ -75,6 +76,7 @@ def main():
                   [(name(parent), held_arms[parent])] if parent in held_arms else [])
         nearest = sorted(held_arms, key=lambda p: np.hypot(p[0] - place[0], p[1] - place[1]))
         starts += [(name(p), held_arms[p]) for p in nearest if p != parent][:1]
+        starts = starts or [("SCRIPTED_GRASP", scripted)]     # nothing held yet
         arm, spent, found_from = bar_plans.find(lambda s, seed: search(place, w, s, seed),
                                                 starts, RESTARTS, EVALUATIONS)
         if spent >= 0:
