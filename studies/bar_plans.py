@@ -53,6 +53,12 @@ def plan(arm: np.ndarray, scripted=world.SCRIPTED_BAR_GRASP) -> tuple:
                  for (step, _), a in zip(scripted, frames))
 
 
+def moved_arm(keyframes) -> np.ndarray:
+    """The arm's six angles at the MOVED keyframes of `keyframes` (3 x 6, deg): what plan()
+    takes back."""
+    return np.array([keyframes[k][1][:6] for k in MOVED], dtype=float)
+
+
 def trial_of(keyframes, w, yaw: float, density: float = DENSITY):
     bar = world.Trial("bar", grasp.BAR_SIZE, density, yaw)
     return grasp.run_trial(w, world.Keyframes(keyframes), bar, STEPS, REMOVE_AT)
@@ -109,7 +115,7 @@ def main():
     w = world.World(EXPERIMENT.physics())
     rows, held_arms = [], {}
     start = ("SCRIPTED_BAR_GRASP",
-             np.array([world.SCRIPTED_BAR_GRASP[k][1][:6] for k in MOVED], dtype=float))
+             moved_arm(world.SCRIPTED_BAR_GRASP))
     for yaw in YAWS:
         # the yaw before's plan first; if none holds from it, the nearest plan found so far
         # round the half turn (for 165 deg: 0, 15 deg away)

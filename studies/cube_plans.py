@@ -64,14 +64,17 @@ def search(place, w, start, seed: int):
                            rng, EVALUATIONS)
 
 
+def name(place) -> str:
+    return f"x {place[0]:.3f}, z {place[1]:+.3f}"
+
+
 def main():
     w = world.World(EXPERIMENT.physics())
-    scripted = np.array([world.SCRIPTED_GRASP[k][1][:6] for k in bar_plans.MOVED], dtype=float)
+    scripted = bar_plans.moved_arm(world.SCRIPTED_GRASP)
     held_arms, rows = {}, []
     for place, parent in PLACES.items():
         # the neighbour's plan first (if it held); if none holds from it, the nearest plan
         # found so far
-        name = lambda p: f"x {p[0]:.3f}, z {p[1]:+.3f}"
         starts = ([("SCRIPTED_GRASP", scripted)] if parent is None else
                   [(name(parent), held_arms[parent])] if parent in held_arms else [])
         nearest = sorted(held_arms, key=lambda p: np.hypot(p[0] - place[0], p[1] - place[1]))

@@ -25,7 +25,7 @@ import numpy as np  # noqa: E402
 
 import world  # noqa: E402
 from studies import no_arguments, write_csv  # noqa: E402
-from studies.bar_plans import (DENSITY, EXPERIMENT, MOVED, OUT as PLANS, plan,  # noqa: E402
+from studies.bar_plans import (DENSITY, EXPERIMENT, OUT as PLANS, moved_arm, plan,  # noqa: E402
                                trial_of)
 
 OUT = ROOT / "results" / "studies" / "plan_coverage.csv"
@@ -75,7 +75,7 @@ def widen(keyframes, w, seed: int, mutants: int = MUTANTS):
         return sum(o.gp("held") for o in outs) + 0.01 * sum(min(o.height, 0.6) for o in outs)
 
     rng = np.random.default_rng(seed)
-    arm = np.array([keyframes[k][1][:6] for k in MOVED], dtype=float)
+    arm = moved_arm(keyframes)
     best = score(arm)
     for i in range(mutants):
         sigma = 6.0 if i % 2 == 0 else 15.0
