@@ -4,8 +4,12 @@
 # last session stopped, and a finished experiment is only reported again.
 #
 #   nohup bash studies/reruns.sh >> results/reruns.log 2>&1 &     # start or resume
-#   pkill -INT -f "grasp.py --exp"                                  # stop: the last finished
+#   pkill -INT -f "grasp.py --exp .* --out results"                # stop: the last finished
 #                                                                   # generation is kept
+#
+# The pattern matches only runs that write under results/, not the tests' own grasp.py runs
+# (they write to temporary folders). Stop the runs before a test run all the same: on 2 cores
+# each slows the other.
 #
 # §4.1 is the screening's baseline (a), the shared draw, continued from its generation 20 to the
 # paper's 50 (its first 20 generations are the screening's table); it is finished, so it is only
