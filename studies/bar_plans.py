@@ -107,21 +107,21 @@ def find(search_from, starts: list, restarts: int = RESTARTS, evaluations: int =
             if found >= 0:
                 return arm, spent + found, name
             spent += evaluations
-            failed = arm if failed is None or k == 0 else failed
+            if k == 0:
+                failed = arm
     return failed, -1, None
 
 
 def main():
     w = world.World(EXPERIMENT.physics())
     rows, held_arms = [], {}
-    start = ("SCRIPTED_BAR_GRASP",
-             moved_arm(world.SCRIPTED_BAR_GRASP))
+    start, previous = ("SCRIPTED_BAR_GRASP", moved_arm(world.SCRIPTED_BAR_GRASP)), None
     for yaw in YAWS:
-        # the yaw before's plan first; if none holds from it, the nearest plan found so far
-        # round the half turn (for 165 deg: 0, 15 deg away)
+        # the yaw before's plan first; if none holds from it, the nearest other plan found so
+        # far round the half turn (for 165 deg: 0, 15 deg away)
         nearest = sorted(held_arms, key=lambda y: min(abs(y - yaw), 180 - abs(y - yaw)))
         starts = [start] + [(f"yaw {y:.0f}", held_arms[y]) for y in nearest
-                            if f"yaw {y:.0f}" != start[0]][:1]
+                            if y != previous][:1]
         arm, spent, found_from = find(lambda s, seed: search(yaw, w, s, seed), starts)
         if spent >= 0:
             held_arms[yaw] = arm
@@ -139,7 +139,7 @@ def main():
                                       f"evaluations")
               + f"; the plan holds {len(held)} of the 9 bars at yaw +-5 deg and density 100, "
               f"150, 200", flush=True)
-        start = (f"yaw {yaw:.0f}", arm)  # the next yaw's search starts from this plan
+        start, previous = (f"yaw {yaw:.0f}", arm), yaw   # the next yaw's search starts here
     write_csv(OUT, rows)
     print(f"wrote {OUT.relative_to(ROOT)}")
 

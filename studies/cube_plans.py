@@ -58,7 +58,7 @@ def plan(arm) -> tuple:
 
 def search(place, w, start, seed: int):
     """bar_plans.climb for a cube at `place` (x, z), from the arm angles `start`."""
-    x, z = place
+    x, z = place            # a stream per place: mm, z shifted by 1 m (seeds must be >= 0)
     rng = np.random.default_rng([seed, round(1000 * x), round(1000 * z) + 1000])
     return bar_plans.climb(lambda arm: bar_plans.score(trial_of(plan(arm), w, x, z)), start,
                            rng, EVALUATIONS)
@@ -75,8 +75,12 @@ def main():
     for place, parent in PLACES.items():
         # the neighbour's plan first (if it held); if none holds from it, the nearest plan
         # found so far
-        starts = ([("SCRIPTED_GRASP", scripted)] if parent is None else
-                  [(name(parent), held_arms[parent])] if parent in held_arms else [])
+        if parent is None:
+            starts = [("SCRIPTED_GRASP", scripted)]
+        elif parent in held_arms:
+            starts = [(name(parent), held_arms[parent])]
+        else:
+            starts = []
         nearest = sorted(held_arms, key=lambda p: np.hypot(p[0] - place[0], p[1] - place[1]))
         starts += [(name(p), held_arms[p]) for p in nearest if p != parent][:1]
         starts = starts or [("SCRIPTED_GRASP", scripted)]     # nothing held yet
