@@ -1,13 +1,15 @@
 """Can one generation's children reach the band of bars their parent misses? (RESULTS.md,
 §4.2: each replication holds bars outside one band of about 60 deg of starting yaw.)
 
-For a §4.2 controller that misses the bars starting at yaw 0-60 deg, it makes MUTANTS
-children as §3.2 makes them (each bit replaced by a random one with probability 0.02) and
-runs each on two sets of test bars: the first BARS test bars at 0-60 the parent misses, and
-the first BARS at 60-180 it holds. A child that holds a bar of the first set has a second way
-of grasping within one generation's reach; how many of the second set it keeps says what that
-costs. Writes results/studies/band_mutants.csv (a row a child, the parent's own row first)
-and prints the counts (about 10 minutes a controller on one core).
+For a §4.2 controller that misses the bars starting in one band of yaw (0-60 deg for seeds
+3 and 1; 0-30 for seed 9's generation 97, shipped since 2026-12-24, which holds nearly
+every bar at 30-150), it makes MUTANTS children as §3.2 makes them (each bit replaced by a
+random one with probability 0.02) and runs each on two sets of test bars: the first BARS
+test bars in the band the parent misses, and the first BARS outside it that it holds. A
+child that holds a bar of the first set has a second way of grasping within one
+generation's reach; how many of the second set it keeps says what that costs. Writes
+results/studies/band_mutants.csv (a row a child, the parent's own row first) and prints the
+counts (2-10 minutes a controller on one core).
 
 Then, since those bars are among the test bars, the parent and each child that held one of
 them are run on 100 bars they were never picked on (--test-seed 12345), counted in each 30
@@ -32,10 +34,13 @@ from studies import write_csv  # noqa: E402
 from studies.assignments import BAR_CONTROLLERS, FRESH_SEED, outcomes  # noqa: E402
 from world import World  # noqa: E402
 
-CONTROLLERS = (BAR_CONTROLLERS[2], BAR_CONTROLLERS[0])   # seeds 3 and 1: the two best (exercise 7)
+MISSED_BAND = (0.0, 60.0)       # starting yaw, deg: the band seeds 1 and 3 miss (exercise 7)
+CONTROLLERS = (                 # (name, genome, the band of starting yaw it misses)
+    (*BAR_CONTROLLERS[2], MISSED_BAND),     # seeds 3 and 1: exercise 7's two best
+    (*BAR_CONTROLLERS[0], MISSED_BAND),
+    ("seed 9, gen 97", "results/4.2/seed-9/genomes/gen-0097.npz", (0.0, 30.0)))   # the shipped
 MUTANTS = 100                   # children of each controller
 BARS = 10                       # test bars in each set
-MISSED_BAND = (0.0, 60.0)       # starting yaw, deg: the band both controllers miss (exercise 7)
 OUT = ROOT / "results" / "studies" / "band_mutants.csv"
 FRESH = ROOT / "results" / "studies" / "band_mutants_fresh.csv"
 
@@ -46,12 +51,12 @@ def held(setup, genome, trials, w) -> list:
     return [out.gp(setup.gp) for out in outcomes(setup, make, trials, w)]
 
 
-def bar_sets(setup, genome, w) -> tuple:
-    """The first BARS test bars in the missed band the parent misses, and the first BARS
-    outside it that the parent holds."""
+def bar_sets(setup, genome, w, band=MISSED_BAND) -> tuple:
+    """The first BARS test bars in `band` (starting yaw, deg) the parent misses, and the
+    first BARS outside it that the parent holds."""
     inside, outside = [], []
     for trial in grasp.test_trials("4.2", setup.test_trials):
-        in_band = MISSED_BAND[0] <= trial.yaw_deg < MISSED_BAND[1]
+        in_band = band[0] <= trial.yaw_deg < band[1]
         wanted, parent_holds = (inside, False) if in_band else (outside, True)
         if len(wanted) < BARS and held(setup, genome, [trial], w)[0] == parent_holds:
             wanted.append(trial)
@@ -70,10 +75,10 @@ def family(path) -> tuple:
 
 def children_part():
     rows = []
-    for name, path in CONTROLLERS:
+    for name, path, band in CONTROLLERS:
         setup, genome, children = family(path)
         w = World(setup.physics)
-        inside, outside = bar_sets(setup, genome, w)
+        inside, outside = bar_sets(setup, genome, w, band)
         for k, child in enumerate([genome, *children]):
             rows.append(dict(controller=name, child=k - 1, bits_changed=int((child != genome).sum()),
                              missed_band_held=sum(held(setup, child, inside, w)),
@@ -82,7 +87,7 @@ def children_part():
         mine = [r for r in rows if r["controller"] == name and r["child"] >= 0]
         reach = [r for r in mine if r["missed_band_held"]]
         print(f"{name}: {len(reach)} of {MUTANTS} children hold a bar of the {BARS} at yaw "
-              f"{MISSED_BAND[0]:.0f}-{MISSED_BAND[1]:.0f} it misses (keeping "
+              f"{band[0]:.0f}-{band[1]:.0f} it misses (keeping "
               f"{', '.join(str(r['held_band_kept']) for r in reach) or '-'} of the {BARS} it "
               f"holds); {sum(r['held_band_kept'] == BARS for r in mine)} keep all {BARS}, "
               f"{sum(r['held_band_kept'] == 0 for r in mine)} none", flush=True)
@@ -98,7 +103,7 @@ def fresh_part():
         measured = list(csv.DictReader(f))
     trials = grasp.test_trials("4.2", 100, FRESH_SEED)
     rows = []
-    for name, path in CONTROLLERS:
+    for name, path, _ in CONTROLLERS:
         setup, genome, children = family(path)
         w = World(setup.physics)
         chosen = [int(r["child"]) for r in measured if r["controller"] == name

@@ -152,11 +152,11 @@ def test_a_study_that_takes_no_arguments_explains_itself_and_refuses_one(script)
 def test_band_mutants_picks_missed_bars_inside_the_band_and_held_ones_outside(monkeypatch):
     from studies import band_mutants
     setup = types.SimpleNamespace(test_trials=100)      # all bar_sets reads of a Setup
-    low, high = band_mutants.MISSED_BAND
+    low, high = band_mutants.CONTROLLERS[-1][2]          # the shipped controller's 0-30
     # a parent that holds every third bar, wherever it lies
     monkeypatch.setattr(band_mutants, "held", lambda s, g, trials, w: [
         round(t.density * 1000) % 3 == 0 for t in trials])
-    inside, outside = band_mutants.bar_sets(setup, None, None)
+    inside, outside = band_mutants.bar_sets(setup, None, None, (low, high))
     assert len(inside) == len(outside) == band_mutants.BARS
     assert all(low <= t.yaw_deg < high and round(t.density * 1000) % 3 for t in inside)
     assert all(not low <= t.yaw_deg < high and round(t.density * 1000) % 3 == 0 for t in outside)
