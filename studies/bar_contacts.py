@@ -1,12 +1,13 @@
 """Where the hand first meets a §4.2 bar, and how the bar has turned by the time the plane
 goes: a probe of why each evolved controller misses one band of starting yaw (RESULTS.md,
-§4.2; ASSIGNMENTS.md, exercise 7). For exercise 7's four controllers on the 100 test bars
+§4.2; ASSIGNMENTS.md, exercise 7). For exercise 7's four controllers, and the best of
+seeds 6, 9 and 10 (which finished after exercise 7's table was made), on the 100 test bars
 it records, per trial, the first contact between any part of the robot and the bar: the
 step, the robot's link, the point on the bar along its long side (-1 and +1: its two ends,
 0: the middle) and in the world (x, z), and the angle between the hand's motion and the
 bar; then the bar's yaw at the first finger touch, when the plane goes and at the end.
 Writes results/studies/bar_contacts.csv and prints, by band of starting yaw, the bars held,
-of them those each finger met first, the median turn and the hand's median angle (about 2
+of them those each finger met first, the median turn and the hand's median angle (2-4
 minutes on one core):
 
     python studies/bar_contacts.py
@@ -29,6 +30,10 @@ OUT = ROOT / "results" / "studies" / "bar_contacts.csv"
 LINK_NAMES = {-1: "base", CYLINDER1: "cylinder1", CYLINDER2: "cylinder2", PALM: "palm",
               FINGER1: "finger1", PHALANX: "phalanx", FINGER2: "finger2"}
 HALF_LENGTH = 0.25                      # m, half a §4.2 bar's long side (its local Z)
+CONTROLLERS = BAR_CONTROLLERS + (       # exercise 7's four, then the later replications' bests
+    ("seed 6, gen 71", "results/4.2/seed-6/genomes/gen-0071.npz"),
+    ("seed 9, gen 97", "results/4.2/seed-9/genomes/gen-0097.npz"),     # shipped since 2026-12-24
+    ("seed 10, gen 79", "results/4.2/seed-10/genomes/gen-0079.npz"))
 
 
 def along_the_bar(world, point) -> float:
@@ -82,7 +87,7 @@ class Watch:
 
 def main():
     rows = []
-    for name, path in BAR_CONTROLLERS:
+    for name, path in CONTROLLERS:
         genome, saved = runs.load_genome(ROOT / path)
         setup = grasp.setup_from_dict(saved)
         world, net = World(setup.physics), grasp.controller_for(setup, genome)
