@@ -132,6 +132,11 @@ BAR_CONTROLLERS = (("seed 1, gen 98", "results/4.2/seed-1/genomes/gen-0098.npz")
                    ("seed 2, gen 99", "results/4.2/seed-2/genomes/gen-0099.npz"),
                    ("seed 3, gen 83", "results/4.2/seed-3/genomes/gen-0083.npz"),
                    ("seed 4, gen 78", "results/4.2/seed-4/genomes/gen-0078.npz"))
+# The bests of seeds 6, 9 and 10, which finished after exercise 7's table was made (seed 9's
+# generation 97, the last of its four at 84%, is the one --ship picked on 2026-12-24).
+LATER_BAR_CONTROLLERS = (("seed 6, gen 71", "results/4.2/seed-6/genomes/gen-0071.npz"),
+                         ("seed 9, gen 97", "results/4.2/seed-9/genomes/gen-0097.npz"),
+                         ("seed 10, gen 79", "results/4.2/seed-10/genomes/gen-0079.npz"))
 FRESH_SEED = 12345                      # exercise 7's other trials: --test-seed 12345
 
 

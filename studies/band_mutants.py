@@ -31,14 +31,15 @@ import ga  # noqa: E402
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from studies import write_csv  # noqa: E402
-from studies.assignments import BAR_CONTROLLERS, FRESH_SEED, outcomes  # noqa: E402
+from studies.assignments import (BAR_CONTROLLERS, FRESH_SEED,  # noqa: E402
+                                 LATER_BAR_CONTROLLERS, outcomes)
 from world import World  # noqa: E402
 
 MISSED_BAND = (0.0, 60.0)       # starting yaw, deg: the band seeds 1 and 3 miss (exercise 7)
 CONTROLLERS = (                 # (name, genome, the band of starting yaw it misses)
     (*BAR_CONTROLLERS[2], MISSED_BAND),     # seeds 3 and 1: exercise 7's two best
     (*BAR_CONTROLLERS[0], MISSED_BAND),
-    ("seed 9, gen 97", "results/4.2/seed-9/genomes/gen-0097.npz", (0.0, 30.0)))   # the shipped
+    (*LATER_BAR_CONTROLLERS[1], (0.0, 30.0)))   # seed 9's generation 97, the shipped one
 MUTANTS = 100                   # children of each controller
 BARS = 10                       # test bars in each set
 OUT = ROOT / "results" / "studies" / "band_mutants.csv"

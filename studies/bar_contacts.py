@@ -22,7 +22,7 @@ sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from studies import no_arguments, write_csv  # noqa: E402
-from studies.assignments import BAR_CONTROLLERS  # noqa: E402
+from studies.assignments import BAR_CONTROLLERS, LATER_BAR_CONTROLLERS  # noqa: E402
 from world import (C_DISTANCE, C_LINK_A, C_POS_B, CONTACT_TOLERANCE, CYLINDER1,  # noqa: E402
                    CYLINDER2, FINGER1, FINGER2, FINGER_LINKS, PALM, PHALANX, World, half_turn)
 
@@ -30,10 +30,7 @@ OUT = ROOT / "results" / "studies" / "bar_contacts.csv"
 LINK_NAMES = {-1: "base", CYLINDER1: "cylinder1", CYLINDER2: "cylinder2", PALM: "palm",
               FINGER1: "finger1", PHALANX: "phalanx", FINGER2: "finger2"}
 HALF_LENGTH = 0.25                      # m, half a §4.2 bar's long side (its local Z)
-CONTROLLERS = BAR_CONTROLLERS + (       # exercise 7's four, then the later replications' bests
-    ("seed 6, gen 71", "results/4.2/seed-6/genomes/gen-0071.npz"),
-    ("seed 9, gen 97", "results/4.2/seed-9/genomes/gen-0097.npz"),     # shipped since 2026-12-24
-    ("seed 10, gen 79", "results/4.2/seed-10/genomes/gen-0079.npz"))
+CONTROLLERS = BAR_CONTROLLERS + LATER_BAR_CONTROLLERS
 
 
 def along_the_bar(world, point) -> float:
