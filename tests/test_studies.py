@@ -168,6 +168,33 @@ def test_band_mutants_says_what_it_takes():
         band_mutants.main(["--seed", "3"])
 
 
+def test_edge_mutants_picks_missed_cubes_at_each_x_edge_and_held_ones_in_the_middle(monkeypatch):
+    from studies import edge_mutants
+    setup = types.SimpleNamespace(test_trials=100)      # all cube_sets reads of a Setup
+    # a parent that holds every third cube, wherever it lies
+    monkeypatch.setattr(edge_mutants, "held", lambda s, g, trials, w: [
+        round(t.density * 1000) % 3 == 0 for t in trials])
+    sets = edge_mutants.cube_sets(setup, None, None)
+    assert [len(cubes) for cubes in sets.values()] == [edge_mutants.CUBES] * 3
+    assert all(t.x < 0.875 and round(t.density * 1000) % 3 for t in sets["near"])
+    assert all(t.x >= 1.125 and round(t.density * 1000) % 3 for t in sets["far"])
+    assert all(0.875 <= t.x < 1.125 and round(t.density * 1000) % 3 == 0 for t in sets["middle"])
+
+
+def test_edge_mutants_runs_children_holding_two_edge_cubes_then_confirms_the_best_three():
+    from studies import edge_mutants
+    row = lambda name, child, near, far: dict(controller=name, child=str(child),
+                                              near_missed_held=str(near), far_missed_held=str(far))
+    measured = [row("a", -1, 0, 0), row("a", 0, 1, 0), row("a", 1, 1, 1), row("a", 2, 0, 3),
+                row("b", 0, 5, 5)]
+    assert edge_mutants.chosen(measured, "a") == [-1, 1, 2]
+    fresh = [dict(controller="a", child=str(k), held_of_100=str(n))
+             for k, n in ((-1, 90), (3, 40), (5, 45), (8, 40), (9, 41), (12, 30))]
+    assert edge_mutants.best_children(fresh, "a") == [5, 9, 3]    # the parent is not a child
+    with pytest.raises(SystemExit, match="expected nothing, 'fresh' or 'confirm', got 7"):
+        edge_mutants.main(["7"])
+
+
 def test_fresh_trials_explains_itself_and_refuses_a_damaged_table_before_any_work(
         tmp_path, monkeypatch, capsys):
     from studies import fresh_trials
