@@ -1,9 +1,9 @@
 """The instructors' figures of ASSIGNMENTS.md that need no evolution: the shipped controllers
 replayed in changed worlds (exercise 2), without some of their inputs (exercise 3), with
 their memory taken away (exercise 5), on cylinders, an object they never met (exercise 6,
-whose reference solution this file holds), and three §4.2 controllers' bars counted by
+whose reference solution this file holds), and seven §4.2 controllers' bars counted by
 their starting orientation (exercise 7). Writes results/studies/assignments.csv; run from
-the repository root (about 20 minutes on one core):
+the repository root (about 25 minutes on one core):
 
     python studies/assignments.py        # every exercise
     python studies/assignments.py 7      # exercise 7 again; the other rows are kept
@@ -132,15 +132,15 @@ BAR_CONTROLLERS = (("seed 1, gen 98", "results/4.2/seed-1/genomes/gen-0098.npz")
                    ("seed 2, gen 99", "results/4.2/seed-2/genomes/gen-0099.npz"),
                    ("seed 3, gen 83", "results/4.2/seed-3/genomes/gen-0083.npz"),
                    ("seed 4, gen 78", "results/4.2/seed-4/genomes/gen-0078.npz"))
-# The bests of seeds 6, 9 and 10, which finished after exercise 7's table was made (seed 9's
-# generation 97, the last of its four at 84%, is the one --ship picked on 2026-12-24).
+# The bests of seeds 6, 9 and 10, which finished after the four above (seed 9's generation 97,
+# the last of its four at 84%, is the one --ship picked on 2026-12-24); the table has all seven.
 LATER_BAR_CONTROLLERS = (("seed 6, gen 71", "results/4.2/seed-6/genomes/gen-0071.npz"),
                          ("seed 9, gen 97", "results/4.2/seed-9/genomes/gen-0097.npz"),
                          ("seed 10, gen 79", "results/4.2/seed-10/genomes/gen-0079.npz"))
 FRESH_SEED = 12345                      # exercise 7's other trials: --test-seed 12345
 
 
-def exercise_7(rows, n_trials=100, controllers=BAR_CONTROLLERS):
+def exercise_7(rows, n_trials=100, controllers=BAR_CONTROLLERS + LATER_BAR_CONTROLLERS):
     """Held bars in each 30 deg band of starting yaw, and where the held bars end up, on the
     test trials and on trials the controller never met."""
     for name, path in controllers:

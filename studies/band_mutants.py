@@ -37,7 +37,7 @@ from world import World  # noqa: E402
 
 MISSED_BAND = (0.0, 60.0)       # starting yaw, deg: the band seeds 1 and 3 miss (exercise 7)
 CONTROLLERS = (                 # (name, genome, the band of starting yaw it misses)
-    (*BAR_CONTROLLERS[2], MISSED_BAND),     # seeds 3 and 1: exercise 7's two best
+    (*BAR_CONTROLLERS[2], MISSED_BAND),     # seeds 3 and 1, the best of exercise 7's first four
     (*BAR_CONTROLLERS[0], MISSED_BAND),
     (*LATER_BAR_CONTROLLERS[1], (0.0, 30.0)))   # seed 9's generation 97, the shipped one
 MUTANTS = 100                   # children of each controller

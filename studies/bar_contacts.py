@@ -1,7 +1,7 @@
 """Where the hand first meets a §4.2 bar, and how the bar has turned by the time the plane
 goes: a probe of why each evolved controller misses one band of starting yaw (RESULTS.md,
-§4.2; ASSIGNMENTS.md, exercise 7). For exercise 7's four controllers, and the best of
-seeds 6, 9 and 10 (which finished after exercise 7's table was made), on the 100 test bars
+§4.2; ASSIGNMENTS.md, exercise 7). For exercise 7's seven controllers (the bests of seeds
+1-4, then of seeds 6, 9 and 10, which finished later), on the 100 test bars
 it records, per trial, the first contact between any part of the robot and the bar: the
 step, the robot's link, the point on the bar along its long side (-1 and +1: its two ends,
 0: the middle) and in the world (x, z), and the angle between the hand's motion and the
