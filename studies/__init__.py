@@ -25,6 +25,21 @@ def read_table(path, columns: list, shown: str, fix: str) -> list:
         return list(reader)
 
 
+def read_counts(path, columns: list, counts: list, run: str) -> list:
+    """The rows of a study's CSV file `path`, which must exist with `columns`, the columns of
+    `counts` whole numbers; a missing or edited table is refused, saying to `run` again."""
+    shown = path.name
+    if not path.exists():
+        raise SystemExit(f"{shown} is missing: run {run}")
+    rows = read_table(path, columns, shown, f"run {run} again to rewrite it")
+    for line, row in enumerate(rows, start=2):
+        for column in counts:
+            if not (row[column] or "").lstrip("-").isdigit():
+                raise SystemExit(f"{shown}, line {line}: {column} is {row[column]!r}, not a whole "
+                                 f"number; run {run} again to rewrite it")
+    return rows
+
+
 def no_arguments(doc: str) -> None:
     """For a study that takes no arguments: print its docstring for -h or --help, and refuse
     anything else before it starts work (some run for many minutes and rewrite their CSV)."""

@@ -18,7 +18,6 @@ deg band of starting yaw: results/studies/band_mutants_fresh.csv (a few minutes 
     python studies/band_mutants.py          # both
     python studies/band_mutants.py fresh    # the second part again, from band_mutants.csv
 """
-import csv
 import sys
 from pathlib import Path
 
@@ -30,7 +29,7 @@ import figures  # noqa: E402
 import ga  # noqa: E402
 import grasp  # noqa: E402
 import runs  # noqa: E402
-from studies import write_csv  # noqa: E402
+from studies import read_counts, write_csv  # noqa: E402
 from studies.assignments import (BAR_CONTROLLERS, FRESH_SEED,  # noqa: E402
                                  LATER_BAR_CONTROLLERS, outcomes)
 from world import World  # noqa: E402
@@ -44,6 +43,7 @@ MUTANTS = 100                   # children of each controller
 BARS = 10                       # test bars in each set
 OUT = ROOT / "results" / "studies" / "band_mutants.csv"
 FRESH = ROOT / "results" / "studies" / "band_mutants_fresh.csv"
+COLUMNS = ["controller", "child", "bits_changed", "missed_band_held", "held_band_kept"]  # OUT's
 
 
 def held(setup, genome, trials, w) -> list:
@@ -98,10 +98,8 @@ def children_part():
 
 def fresh_part():
     """The parent and every child that held a missed bar, on 100 bars of FRESH_SEED."""
-    if not OUT.exists():
-        raise SystemExit(f"{OUT.relative_to(ROOT)} is missing: run python studies/band_mutants.py")
-    with open(OUT, newline="") as f:
-        measured = list(csv.DictReader(f))
+    measured = read_counts(OUT, COLUMNS, ["child", "missed_band_held"],
+                           "python studies/band_mutants.py")
     trials = grasp.test_trials("4.2", 100, FRESH_SEED)
     rows = []
     for name, path, _ in CONTROLLERS:

@@ -23,14 +23,13 @@ results/studies/edge_mutants_confirm.csv (about 15 minutes).
     python studies/edge_mutants.py fresh     # the second and third parts again
     python studies/edge_mutants.py confirm   # the third again, from edge_mutants_fresh.csv
 """
-import csv
 import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
-from studies import write_csv  # noqa: E402
+from studies import read_counts, write_csv  # noqa: E402
 from studies.assignments import FRESH_SEED  # noqa: E402
 from studies.fresh_trials import LARGE  # noqa: E402
 from studies.band_mutants import MUTANTS, family, held  # noqa: E402
@@ -46,6 +45,9 @@ BEST = 3                        # children of each parent confirmed on LARGE's 1
 OUT = ROOT / "results" / "studies" / "edge_mutants.csv"
 FRESH = ROOT / "results" / "studies" / "edge_mutants_fresh.csv"
 CONFIRM = ROOT / "results" / "studies" / "edge_mutants_confirm.csv"
+COLUMNS = ["controller", "child", "bits_changed", "near_missed_held", "far_missed_held",
+           "middle_kept"]                                               # OUT's
+FRESH_COLUMNS = ["controller", "child", "held_of_100", "x_near", "x_middle", "x_far"]
 
 
 def band_of(trial) -> str:
@@ -109,17 +111,10 @@ def by_band(setup, genome, trials, w) -> dict:
                for band, (n, total) in bands.items()}}
 
 
-def read(path, part) -> list:
-    if not path.exists():
-        raise SystemExit(f"{path.relative_to(ROOT)} is missing: run python studies/edge_mutants.py "
-                         f"{part}".rstrip())
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
 def fresh_part():
     """The parent and every chosen child, on 100 cubes of FRESH_SEED, by x band."""
-    measured = read(OUT, "")
+    measured = read_counts(OUT, COLUMNS, ["child", "near_missed_held", "far_missed_held"],
+                           "python studies/edge_mutants.py")
     trials = grasp.test_trials("4.3", 100, FRESH_SEED)
     rows = []
     for name, path in CONTROLLERS:
@@ -141,7 +136,8 @@ def best_children(fresh, name) -> list:
 
 def confirm_part():
     """The parent and its BEST children on LARGE's 1,000 cubes, by x band."""
-    fresh = read(FRESH, "fresh")
+    fresh = read_counts(FRESH, FRESH_COLUMNS, ["child", "held_of_100"],
+                        "python studies/edge_mutants.py fresh")
     seed, n = LARGE
     trials = grasp.test_trials("4.3", n, seed)
     rows = []

@@ -13,6 +13,7 @@ import pytest
 
 import figures
 from studies import assignments, bar_contacts, bar_plans, cube_plans, plan_coverage, probe
+from studies import read_counts
 from world import Physics, Trial, World
 
 
@@ -193,6 +194,30 @@ def test_edge_mutants_runs_children_holding_two_edge_cubes_then_confirms_the_bes
     assert edge_mutants.best_children(fresh, "a") == [5, 9, 3]    # the parent is not a child
     with pytest.raises(SystemExit, match="expected nothing, 'fresh' or 'confirm', got 7"):
         edge_mutants.main(["7"])
+
+
+def test_the_mutant_studies_refuse_a_missing_or_edited_table_before_any_work(tmp_path, monkeypatch):
+    from studies import band_mutants, edge_mutants
+    # the committed tables are what the readers ask for
+    for table, columns, children in ((band_mutants.OUT, band_mutants.COLUMNS, 101 * 3),
+                                     (edge_mutants.OUT, edge_mutants.COLUMNS, 101 * 2),
+                                     (edge_mutants.FRESH, edge_mutants.FRESH_COLUMNS, 46)):
+        assert len(read_counts(table, columns, ["child"], "it")) == children
+    monkeypatch.setattr(edge_mutants, "OUT", tmp_path / "edge_mutants.csv")
+    with pytest.raises(SystemExit, match="edge_mutants.csv is missing: run python studies/edge"):
+        edge_mutants.fresh_part()
+    edge_mutants.OUT.write_text(",".join(edge_mutants.COLUMNS[:-1]) + "\n")
+    with pytest.raises(SystemExit, match="columns .* expected .*middle_kept.*run python studies/ed"):
+        edge_mutants.fresh_part()
+    edge_mutants.OUT.write_text(",".join(edge_mutants.COLUMNS) + '\n"seed 2, gen 53",-1,0,0,0,10\n'
+                                '"seed 2, gen 53",0,10,one,0,0\n')
+    with pytest.raises(SystemExit, match="line 3: near_missed_held is 'one', not a whole number"):
+        edge_mutants.fresh_part()
+    monkeypatch.setattr(band_mutants, "OUT", tmp_path / "band_mutants.csv")
+    band_mutants.OUT.write_text(",".join(band_mutants.COLUMNS) + '\n"seed 3, gen 83",-1,0,0,10\n'
+                                '"seed 3, gen 83",0,9,,10\n')
+    with pytest.raises(SystemExit, match="line 3: missed_band_held is '', not a whole number"):
+        band_mutants.fresh_part()
 
 
 def test_fresh_trials_explains_itself_and_refuses_a_damaged_table_before_any_work(
