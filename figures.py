@@ -136,6 +136,7 @@ class Replication(NamedTuple):
     success: list               # % of the test trials, each generation's best (Figures 4, 7, 10)
     seconds: float              # the time all its generations took
     planned: int                # the generations it was started for (config.json)
+    grasps: list                # each generation's best's grasps in its training trials
 
 
 def planned_generations(folder: Path, done: int) -> int:
@@ -162,7 +163,8 @@ def replications(out_dir: Path, exp: str) -> list:
         if rows:
             curves.append(Replication(folder.name, [int(r[0]) for r in rows],
                                       [float(r[4]) for r in rows], sum(float(r[5]) for r in rows),
-                                      planned_generations(folder, len(rows))))
+                                      planned_generations(folder, len(rows)),
+                                      [int(r[3]) for r in rows]))
     if not curves:
         raise UsageError(f"no stats.csv under {out_dir / exp}/seed-*/: run "
                          f"`python grasp.py --exp {exp} --out {out_dir}` first")
@@ -202,13 +204,21 @@ def summary(out_dir: Path, exp: str) -> str:
     mean over replications), for the README's table, one line per replication."""
     curves = replications(out_dir, exp)
     lines = []
-    for name, gens, success, seconds, planned in curves:
+    def first(gens, flags, what, never):
+        return next((f"{what} at generation {g}" for g, flag in zip(gens, flags) if flag), never)
+    for name, gens, success, seconds, planned, grasps in curves:
         last = success[-10:]
-        of = f" of {planned}" if planned > len(gens) else ""
+        of, not_yet, yet = ((f" of {planned}", "not", " yet") if planned > len(gens)
+                            else ("", "never", ""))
         lines.append(f"{name}: {len(gens)}{of} generations in {seconds / 60:.0f} min, best "
                      f"{max(success):.0f}% (generation {gens[int(np.argmax(success))]}), last "
                      f"{len(last)} {min(last):.0f}-{max(last):.0f}% (mean {np.mean(last):.1f}%), "
-                     f"mean over all {np.mean(success):.1f}%")
+                     f"mean over all {np.mean(success):.1f}%; "
+                     + first(gens, [k > 0 for k in grasps], "first grasp in training",
+                             f"no grasp in training{yet}") + ", "
+                     + first(gens, [x >= REACHED[0] for x in success],
+                             f"first >= {REACHED[0]}% of the test trials",
+                             f"{not_yet} {REACHED[0]}% of the test trials{yet}"))
     reached = [sum(max(c.success) >= level for c in curves) for level in REACHED]
     lines.append("replications whose best reached " + ", ".join(
         f"{level:g}%: {k} of {len(curves)}" for level, k in zip(REACHED, reached)))

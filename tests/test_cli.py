@@ -335,12 +335,25 @@ def test_the_overlay_shows_a_folders_longer_mean_when_one_replication_has_just_b
                      (f"{tmp_path / 'variant'} (mean of 2, up to 31.5%)", [1.5, 11.5, 21.5, 31.5])]
 
 
+def test_summary_says_when_a_replication_never_grasped_and_when_it_has_not_yet(tmp_path):
+    for seed, planned in ((1, 3), (2, 50)):          # seed 2 was started for 50 generations
+        folder = tmp_path / "4.1" / f"seed-{seed}"
+        folder.mkdir(parents=True)
+        rows = [",".join(runs.STATS_HEADER)] + [f"{g},120,40,0,5,60" for g in range(3)]
+        (folder / "stats.csv").write_text("\n".join(rows) + "\n")
+        (folder / "config.json").write_text(json.dumps({"generations": planned}))
+    lines = figures.summary(tmp_path, "4.1").splitlines()
+    assert lines[0].endswith("; no grasp in training, never 10% of the test trials")
+    assert lines[1].startswith("seed-2: 3 of 50 generations")
+    assert lines[1].endswith("; no grasp in training yet, not 10% of the test trials yet")
+
+
 def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furthest(tmp_path):
     def write(seed, success):
         folder = tmp_path / "4.1" / f"seed-{seed}"
         folder.mkdir(parents=True)
         rows = [",".join(runs.STATS_HEADER)]
-        rows += [f"{g},0,0,0,{x},60" for g, x in enumerate(success)]
+        rows += [f"{g},0,0,{int(x >= 30)},{x},60" for g, x in enumerate(success)]
         (folder / "stats.csv").write_text("\n".join(rows) + "\n")
     write(1, [0, 10, 40, 20])
     write(2, [0, 30, 20, 20])
@@ -348,7 +361,8 @@ def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furt
     lines = figures.summary(tmp_path, "4.1").splitlines()
     assert [line.split(":")[0] for line in lines[:3]] == ["seed-1", "seed-2", "seed-10"]
     assert lines[0] == ("seed-1: 4 generations in 4 min, best 40% (generation 2), "
-                        "last 4 0-40% (mean 17.5%), mean over all 17.5%")
+                        "last 4 0-40% (mean 17.5%), mean over all 17.5%; first grasp in training "
+                        "at generation 2, first >= 10% of the test trials at generation 1")
     assert lines[3] == "replications whose best reached 10%: 3 of 3, 50%: 1 of 3"
     assert lines[-2] == ("mean of all 3 replications over their first 2 generations: up to "
                          "30.0% (generation 0), 30.0% at the last")
