@@ -1,8 +1,8 @@
 """The instructors' figures of ASSIGNMENTS.md that need no evolution: the shipped controllers
 replayed in changed worlds (exercise 2), without some of their inputs (exercise 3), with
 their memory taken away (exercise 5), on cylinders, an object they never met (exercise 6,
-whose reference solution this file holds), and seven §4.2 controllers' bars counted by
-their starting orientation (exercise 7). Writes results/studies/assignments.csv; run from
+whose reference solution this file holds), seven §4.2 controllers' bars counted by their
+starting orientation (exercise 7), and two §4.3 controllers' cubes moved (exercise 8). Writes results/studies/assignments.csv; run from
 the repository root (about 25 minutes on one core):
 
     python studies/assignments.py        # every exercise
@@ -163,8 +163,29 @@ def exercise_7(rows, n_trials=100, controllers=BAR_CONTROLLERS + LATER_BAR_CONTR
             print(rows[-1], flush=True)
 
 
+# Exercise 8's controllers: two §4.3 bests that miss different edges of the area (RESULTS.md,
+# §4.3: seed 2's the near and far x edges, seed 3's the far one), named by their files.
+AREA_CONTROLLERS = (("seed 2, gen 53", "results/4.3/seed-2/genomes/gen-0053.npz"),
+                    ("seed 3, gen 143", "results/4.3/seed-3/genomes/gen-0143.npz"))
+SHIFTS = ((0.0, 0.0), (-0.1, 0.0), (0.1, 0.0), (0.0, -0.1), (0.0, 0.1))   # m, as --shift DX DZ
+
+
+def exercise_8(rows, n_trials=100, controllers=AREA_CONTROLLERS):
+    """Test cubes held by two §4.3 controllers with every cube moved 10 cm nearer the arm or
+    farther from it (x), or to either side (z): does what they hold follow the place?"""
+    for name, path in controllers:
+        genome, saved = runs.load_genome(ROOT / path)
+        setup = grasp.setup_from_dict(saved)
+        tests = grasp.test_trials("4.3", setup.test_trials)[:n_trials]
+        for dx, dz in SHIFTS:
+            moved = [dataclasses.replace(t, x=t.x + dx, z=t.z + dz) for t in tests]
+            rows.append(("8", f"{name}, {n_trials} test trials, cubes moved dx {dx:+} dz {dz:+}",
+                         held(setup, lambda: grasp.controller_for(setup, genome), moved)))
+            print(rows[-1], flush=True)
+
+
 EXERCISES = {"2": exercise_2, "3": exercise_3, "5": exercise_5, "6": exercise_6,
-             "7": exercise_7}
+             "7": exercise_7, "8": exercise_8}
 HEADER = ("exercise", "what", "held of 100 test trials (or the value)")
 
 

@@ -12,6 +12,8 @@ from pathlib import Path
 import pytest
 
 import figures
+import grasp
+import runs
 from studies import assignments, bar_contacts, bar_plans, cube_plans, plan_coverage, probe
 from studies import read_counts
 from world import Physics, Trial, World
@@ -52,8 +54,20 @@ def test_rerunning_exercise_7_replaces_its_rows_keeps_the_others_and_counts_as_r
     assert re.findall(r"(\d+)/(\d+)", line) == [(str(g), str(t)) for g, t in bands]
 
 
+def test_exercise_8_moves_every_cube_and_counts_as_replay_does_unmoved():
+    rows = []
+    assignments.exercise_8(rows, n_trials=3, controllers=assignments.AREA_CONTROLLERS[:1])
+    assert [r[1].split("moved ")[1] for r in rows] == [
+        f"dx {dx:+} dz {dz:+}" for dx, dz in assignments.SHIFTS]
+    name, path = assignments.AREA_CONTROLLERS[0]
+    genome, saved = runs.load_genome(assignments.ROOT / path)
+    setup = grasp.setup_from_dict(saved)
+    assert rows[0][2] == sum(grasp.test_one(k, genome, setup, grasp.TEST_SEED) for k in range(3))
+    assert all(0 <= r[2] <= 3 for r in rows)
+
+
 def test_assignments_refuses_an_unknown_exercise_and_a_damaged_table(tmp_path, monkeypatch):
-    with pytest.raises(SystemExit, match="no exercise 9 here; choose from 2 3 5 6 7"):
+    with pytest.raises(SystemExit, match="no exercise 9 here; choose from 2 3 5 6 7 8 "):
         assignments.main(["9"])
     out = tmp_path / "assignments.csv"
     damaged = ",".join(assignments.HEADER) + "\n2,a row cut short\n"
