@@ -6,6 +6,7 @@ nothing here changes a run's numbers.
 """
 from __future__ import annotations
 
+import bisect
 import dataclasses
 import json
 import math
@@ -59,6 +60,7 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=runs.say,
     grasps = held = 0
     turned = []                         # (yaw at the start, at the end) of each grasped bar
     bars = []                           # (yaw at the start, grasped) of every bar
+    places = []                         # §4.3: x, z and held of every cube
     seed = grasp.TEST_SEED if test_seed is None else test_seed
     trials = list(enumerate(grasp.test_trials(setup.exp, max(n, setup.test_trials), seed)[:n]))
     if only is not None:
@@ -84,6 +86,8 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=runs.say,
             f"{trial.z:.2f})  -> {'GRASPED' if out.gp(setup.gp) else 'missed '}  height "
             f"{out.height:.3f}  NC {out.nc(setup.nc)}  {'held' if out.held else 'not held'} "
             f"after the plane went")
+        if setup.exp == "4.3":
+            places.append(dict(x=trial.x, z=trial.z, held=out.gp(setup.gp)))
         if trial.shape == "bar":
             bars.append((trial.yaw_deg, out.gp(setup.gp)))
             if out.gp(setup.gp):
@@ -108,7 +112,33 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=runs.say,
         log("grasped by the bar's yaw at the start (deg): " + ", ".join(
             f"{30 * k}-{30 * k + 30} {got}/{total}"
             for k, (got, total) in enumerate(yaw_bands(bars))))
+    if places:                          # §4.3: where in the area does it hold the cube?
+        axes = (band_counts(places, "x", X_BANDS), band_counts(places, "z", Z_BANDS))
+        log("grasped by the cube's place: " + "; ".join(
+            ", ".join(f"{name} {got}/{total}" for name, (got, total) in axis.items())
+            for axis in axes))
     return rate
+
+
+# §4.3's area (x 0.75-1.25 m, z -0.5-0.5 m) in bands, a quarter of its width at each edge:
+# where a §4.3 controller holds the cube (--replay; studies/regions.py; ASSIGNMENTS.md, ex. 8)
+X_BANDS = {"x near (0.75-0.875 m)": (0.75, 0.875), "x middle (0.875-1.125 m)": (0.875, 1.125),
+           "x far (1.125-1.25 m)": (1.125, 1.25)}
+Z_BANDS = {"z side (-0.5 to -0.25 m)": (-0.5, -0.25), "z middle (-0.25-0.25 m)": (-0.25, 0.25),
+           "z side (0.25-0.5 m)": (0.25, 0.5)}
+
+
+def band_counts(rows, key: str, bands: dict) -> dict:
+    """{band: (held, trials)} of `rows` (dicts with x, z, held), by `key` ("x" or "z"): each
+    band holds its lower edge; the first also what lies below it and the last what lies
+    above (a cube moved out of the area by --shift counts in the edge band it went past)."""
+    inner = [lo for lo, _ in bands.values()][1:]
+    counts = {name: [0, 0] for name in bands}
+    for row in rows:
+        band = counts[list(bands)[bisect.bisect_right(inner, row[key])]]
+        band[0] += int(row["held"])
+        band[1] += 1
+    return {name: tuple(c) for name, c in counts.items()}
 
 
 def yaw_bands(bars) -> list:

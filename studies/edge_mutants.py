@@ -29,11 +29,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
+from figures import X_BANDS, band_counts  # noqa: E402
 from studies import read_counts, write_csv  # noqa: E402
 from studies.assignments import FRESH_SEED  # noqa: E402
 from studies.fresh_trials import LARGE  # noqa: E402
 from studies.band_mutants import MUTANTS, family, held  # noqa: E402
-from studies.regions import X_BANDS, band_counts  # noqa: E402
 from world import World  # noqa: E402
 
 CONTROLLERS = (("seed 2, gen 53", "results/4.3/seed-2/genomes/gen-0053.npz"),  # shipped

@@ -18,27 +18,13 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import runs  # noqa: E402
+from figures import X_BANDS, Z_BANDS, band_counts  # noqa: E402  (the bands --replay counts)
 from studies import read_table, write_csv  # noqa: E402
 
 CSV = ROOT / "results" / "studies" / "regions.csv"
 COLUMNS = ["genome", "test_seed", "trial", "x", "z", "held"]
 SEEDS = (grasp.TEST_SEED, 12345)     # the fixed test trials, then 100 fresh ones
-X_MIDDLE, Z_MIDDLE = (0.875, 1.125), (-0.25, 0.25)    # §4.3's area less a quarter at each edge
-X_BANDS = {"x near (0.75-0.875 m)": (0.75, 0.875), "x middle (0.875-1.125 m)": X_MIDDLE,
-           "x far (1.125-1.25 m)": (1.125, 1.25)}
-Z_BANDS = {"z side (-0.5 to -0.25 m)": (-0.5, -0.25), "z middle (-0.25-0.25 m)": Z_MIDDLE,
-           "z side (0.25-0.5 m)": (0.25, 0.5)}
-
-
-def band_counts(rows, key: str, bands: dict) -> dict:
-    """{band: (held, trials)} of `rows` (dicts with x, z, held), by `key` ("x" or "z"); each
-    band holds its lower edge, and the last one its upper edge too."""
-    last = max(hi for _, hi in bands.values())
-    counts = {}
-    for name, (lo, hi) in bands.items():
-        inside = [r for r in rows if lo <= r[key] < hi or (hi == last and r[key] == hi)]
-        counts[name] = (sum(r["held"] for r in inside), len(inside))
-    return counts
+X_MIDDLE, Z_MIDDLE = X_BANDS["x middle (0.875-1.125 m)"], Z_BANDS["z middle (-0.25-0.25 m)"]
 
 
 def centre_counts(rows) -> tuple:

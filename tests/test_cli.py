@@ -92,6 +92,17 @@ def test_replay_plot_snapshots_trajectory(run_dir):
     genome43 = run_dir / "4.3" / "seed-1" / "genomes" / "gen-0001.npz"
     proc = cli("--trajectory", genome43, "--out", run_dir)
     assert (run_dir / "gen-0001.trajectory.png").stat().st_size > 1000
+    cubes = cli("--replay", ROOT / "results" / "best-4.3.npz", "--test-trials", "5",
+                "--shift", "0.3", "0")
+    axes = re.search(r"grasped by the cube's place: (.*)", cubes.stdout).group(1).split("; ")
+    places = [[tuple(map(int, band.rsplit(" ", 1)[1].split("/"))) for band in axis.split(", ")]
+              for axis in axes]
+    assert [band.split(" (")[0] for band in axes[0].split(", ")] == ["x near", "x middle", "x far"]
+    for axis in places:                 # every cube once on each axis, moved out of the area too
+        assert sum(n for _, n in axis) == 5
+        assert sum(g for g, _ in axis) == cubes.stdout.count("GRASPED")
+    assert places[0][2][1] == sum(1 for x in re.findall(r"at \(([\d.]+),", cubes.stdout)
+                                  if float(x) >= 1.125)
 
 
 def interrupt_after(calls):
