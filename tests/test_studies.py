@@ -9,6 +9,7 @@ import sys
 import types
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import figures
@@ -232,6 +233,28 @@ def test_the_mutant_studies_refuse_a_missing_or_edited_table_before_any_work(tmp
                                 '"seed 3, gen 83",0,9,,10\n')
     with pytest.raises(SystemExit, match="line 3: missed_band_held is '', not a whole number"):
         band_mutants.fresh_part()
+
+
+def test_sweep_measures_each_cube_from_the_nearest_point_of_the_path_in_bands():
+    from studies import sweep
+    path = np.array([(0.8, -0.5), (0.8, 0.0), (1.0, 0.5)])
+    assert sweep.distance(path, 0.9, 0.0) == pytest.approx(0.1)
+    assert sweep.distance(path, 1.0, 0.6) == pytest.approx(0.1)
+    # 0.1 lies in the second band (a band holds its lower edge), 0.35 and 2 in the last
+    assert sweep.counts([0.05, 0.1, 0.15, 0.35, 2.0], [1, 0, 1, 1, 0]) == [
+        [1, 1], [1, 2], [0, 0], [1, 2]]
+    assert sweep.band_names() == ["0.0-0.1 m", "0.1-0.2 m", "0.2-0.3 m", ">= 0.3 m"]
+
+
+def test_sweep_refuses_a_damaged_regions_table_before_any_work(tmp_path, monkeypatch):
+    from studies import regions, sweep
+    table = tmp_path / "regions.csv"
+    table.write_text(",".join(regions.COLUMNS) + "\nresults/best-4.3.npz,2004,0,1.0,0.0,yes\n")
+    monkeypatch.setattr(sweep, "REGIONS", table)
+    monkeypatch.setattr(sys, "argv", ["studies/sweep.py"])
+    with pytest.raises(SystemExit, match="line 2: held is 'yes', not a whole number; run python "
+                                         "studies/regions.py FILE again"):
+        sweep.main()
 
 
 def test_fresh_trials_explains_itself_and_refuses_a_damaged_table_before_any_work(
