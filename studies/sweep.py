@@ -7,7 +7,8 @@ cubes and whether it was held), this script runs that trial without a cube, take
 palm's x-z path until the plane goes (§3.2: what holds the cube then is what the trial
 tests), and counts the cubes held by the distance from the cube's centre to the nearest
 point of the path. Writes results/studies/sweep.csv, a row a genome and band of distance,
-and prints them (a few seconds a genome on one core):
+prints them, and draws each genome's path over its cubes, held and missed, in
+results/studies/sweep.png (a few seconds a genome on one core):
 
     python studies/sweep.py
 """
@@ -25,6 +26,7 @@ from studies.regions import COLUMNS, CSV as REGIONS  # noqa: E402
 from world import World  # noqa: E402
 
 OUT = ROOT / "results" / "studies" / "sweep.csv"
+PICTURE = OUT.with_suffix(".png")
 EDGES = (0.1, 0.2, 0.3)         # m, bands of distance to the path: 0-0.1, ..., 0.3 and beyond
                                 # (the cube's half side is 0.1 m, §4.3)
 
@@ -57,23 +59,51 @@ def counts(distances, held) -> list:
     return bands
 
 
+def draw(panels, png: Path) -> Path:
+    """One panel a genome: its path (black) over its cubes' centres, held (filled) or missed
+    (open), in §4.3's area (dashed), as Figure 11 draws x and z."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, len(panels), figsize=(2.6 * len(panels), 4.2), squeeze=False)
+    for ax, (name, path, cubes) in zip(axes[0], panels):
+        xz = np.array([(x, z) for x, z, _ in cubes])
+        held = np.array([h for _, _, h in cubes], dtype=bool)
+        ax.plot(xz[~held, 0], xz[~held, 1], "o", mfc="none", mec="0.6", ms=3.5)
+        ax.plot(xz[held, 0], xz[held, 1], "o", color="tab:green", ms=3.5)
+        ax.plot(path[:, 0], path[:, 1], "k", lw=2)
+        ax.add_patch(plt.Rectangle((0.75, -0.5), 0.5, 1.0, fill=False, ls="--", color="0.5"))
+        short = name.replace("results/", "").replace("/genomes/gen-", " gen ").removesuffix(".npz")
+        ax.set(xlabel="x (m)", aspect="equal", xlim=(0.5, 1.35), ylim=(-0.7, 0.7),
+               title=f"{short}\n{held.sum()} of {len(held)} held".replace("/seed-", " seed "))
+        ax.title.set_fontsize(8)
+    axes[0][0].set_ylabel("z (m)")
+    fig.suptitle("The hand's path without a cube (black), the cubes held (green) and missed",
+                 fontsize=9)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    return png
+
+
 def main():
     no_arguments(__doc__)
     measured = read_counts(REGIONS, COLUMNS, ["test_seed", "trial", "held"],
                            "python studies/regions.py FILE")
-    rows = []
+    rows, panels = [], []
     for name in dict.fromkeys(r["genome"] for r in measured):
         genome, saved = runs.load_genome(ROOT / name)
         path = sweep(grasp.setup_from_dict(saved), genome)
-        mine = [r for r in measured if r["genome"] == name]
-        got = counts([distance(path, float(r["x"]), float(r["z"])) for r in mine],
-                     [int(r["held"]) for r in mine])
-        for band, (held, cubes) in zip(band_names(), got):
-            rows.append(dict(genome=name, distance_to_sweep=band, held=held, cubes=cubes))
-        print(name + ": " + ", ".join(f"{band} {held}/{cubes}"
-                                      for band, (held, cubes) in zip(band_names(), got)))
+        cubes = [(float(r["x"]), float(r["z"]), int(r["held"])) for r in measured
+                 if r["genome"] == name]
+        got = counts([distance(path, x, z) for x, z, _ in cubes], [h for _, _, h in cubes])
+        for band, (held, n) in zip(band_names(), got):
+            rows.append(dict(genome=name, distance_to_sweep=band, held=held, cubes=n))
+        print(name + ": " + ", ".join(f"{band} {held}/{n}"
+                                      for band, (held, n) in zip(band_names(), got)))
+        panels.append((name, path, cubes))
     write_csv(OUT, rows)
-    print(f"wrote {OUT.relative_to(ROOT)}")
+    print(f"wrote {OUT.relative_to(ROOT)}, {draw(panels, PICTURE).relative_to(ROOT)}")
 
 
 if __name__ == "__main__":

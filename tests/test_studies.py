@@ -246,6 +246,14 @@ def test_sweep_measures_each_cube_from_the_nearest_point_of_the_path_in_bands():
     assert sweep.band_names() == ["0.0-0.1 m", "0.1-0.2 m", "0.2-0.3 m", ">= 0.3 m"]
 
 
+def test_sweep_draws_one_panel_a_genome(tmp_path):
+    from studies import sweep
+    path = np.array([(0.6, -0.6), (0.9, 0.0), (1.0, 0.6)])
+    panels = [(f"results/4.3/seed-{s}/genomes/gen-0001.npz", path, [(0.8, 0.0, 1), (1.2, 0.4, 0)])
+              for s in (1, 2)]
+    assert sweep.draw(panels, tmp_path / "sweep.png").stat().st_size > 5000
+
+
 def test_sweep_refuses_a_damaged_regions_table_before_any_work(tmp_path, monkeypatch):
     from studies import regions, sweep
     table = tmp_path / "regions.csv"
