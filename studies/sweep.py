@@ -91,7 +91,10 @@ def main():
     measured = read_counts(REGIONS, COLUMNS, ["test_seed", "trial", "held"],
                            "python studies/regions.py FILE")
     rows, panels = [], []
-    for name in dict.fromkeys(r["genome"] for r in measured):
+    def by_seed(name):              # the reported runs by seed, then the variants
+        seed = name.split("/seed-")[1].split("/")[0]
+        return name.startswith("results/variants/"), int(seed) if seed.isdigit() else 0, name
+    for name in sorted(dict.fromkeys(r["genome"] for r in measured), key=by_seed):
         genome, saved = runs.load_genome(ROOT / name)
         path = sweep(grasp.setup_from_dict(saved), genome)
         cubes = [(float(r["x"]), float(r["z"]), int(r["held"])) for r in measured
