@@ -59,6 +59,14 @@ def counts(distances, held) -> list:
     return bands
 
 
+def label(name: str) -> str:
+    """'seed 2, gen 53' for results/4.3/seed-2/genomes/gen-0053.npz; a variant's folder first."""
+    folder, _, rest = name.removeprefix("results/").partition("4.3/seed-")
+    seed, _, gen = rest.removesuffix(".npz").partition("/genomes/gen-")
+    variant = folder.removeprefix("variants/").rstrip("/") + ", " if folder else ""
+    return f"{variant}seed {seed}, gen {int(gen)}"
+
+
 def draw(panels, png: Path) -> Path:
     """One panel a genome: its path (black) over its cubes' centres, held (filled) or missed
     (open), in §4.3's area (dashed), as Figure 11 draws x and z."""
@@ -73,9 +81,8 @@ def draw(panels, png: Path) -> Path:
         ax.plot(xz[held, 0], xz[held, 1], "o", color="tab:green", ms=3.5)
         ax.plot(path[:, 0], path[:, 1], "k", lw=2)
         ax.add_patch(plt.Rectangle((0.75, -0.5), 0.5, 1.0, fill=False, ls="--", color="0.5"))
-        short = name.replace("results/", "").replace("/genomes/gen-", " gen ").removesuffix(".npz")
         ax.set(xlabel="x (m)", aspect="equal", xlim=(0.5, 1.35), ylim=(-0.7, 0.7),
-               title=f"{short}\n{held.sum()} of {len(held)} held".replace("/seed-", " seed "))
+               title=f"{label(name)}\n{held.sum()} of {len(held)} held")
         ax.title.set_fontsize(8)
     axes[0][0].set_ylabel("z (m)")
     fig.suptitle("The hand's path without a cube (black), the cubes held (green) and missed",

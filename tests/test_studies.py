@@ -252,6 +252,9 @@ def test_sweep_draws_one_panel_a_genome(tmp_path):
     panels = [(f"results/4.3/seed-{s}/genomes/gen-0001.npz", path, [(0.8, 0.0, 1), (1.2, 0.4, 0)])
               for s in (1, 2)]
     assert sweep.draw(panels, tmp_path / "sweep.png").stat().st_size > 5000
+    assert sweep.label("results/4.3/seed-2/genomes/gen-0053.npz") == "seed 2, gen 53"
+    assert sweep.label("results/variants/solver-iterations-50/4.3/seed-2/genomes/gen-0050.npz") == (
+        "solver-iterations-50, seed 2, gen 50")
 
 
 def test_sweep_refuses_a_damaged_regions_table_before_any_work(tmp_path, monkeypatch):
