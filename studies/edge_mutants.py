@@ -17,11 +17,15 @@ or more edge cubes are run on 100 cubes they were never picked on (--test-seed 1
 counted by x band: results/studies/edge_mutants_fresh.csv (about 10 minutes more). Last, as
 those children are the best of many on those 100 cubes, each parent and its BEST children
 there are run on 1,000 cubes of a third seed (2026, as fresh_trials.py's large draw):
-results/studies/edge_mutants_confirm.csv (about 15 minutes).
+results/studies/edge_mutants_confirm.csv (about 15 minutes). And for those parents and
+children, where the hand's path without a cube (studies/sweep.py) crosses five lines across
+the area: its x at z -0.4, -0.2, 0, 0.2 and 0.4 m, in results/studies/edge_mutants_paths.csv
+(seconds).
 
-    python studies/edge_mutants.py           # all three
-    python studies/edge_mutants.py fresh     # the second and third parts again
-    python studies/edge_mutants.py confirm   # the third again, from edge_mutants_fresh.csv
+    python studies/edge_mutants.py           # all four
+    python studies/edge_mutants.py fresh     # the second, third and fourth parts again
+    python studies/edge_mutants.py confirm   # the third and fourth, from edge_mutants_fresh.csv
+    python studies/edge_mutants.py paths     # the fourth, from edge_mutants_confirm.csv
 """
 import sys
 from pathlib import Path
@@ -32,6 +36,7 @@ import grasp  # noqa: E402
 from figures import X_BANDS, band_counts  # noqa: E402
 from studies import read_counts, write_csv  # noqa: E402
 from studies.assignments import FRESH_SEED  # noqa: E402
+from studies.sweep import sweep  # noqa: E402
 from studies.fresh_trials import LARGE  # noqa: E402
 from studies.band_mutants import MUTANTS, family, held  # noqa: E402
 from world import World  # noqa: E402
@@ -48,6 +53,10 @@ CONFIRM = ROOT / "results" / "studies" / "edge_mutants_confirm.csv"
 COLUMNS = ["controller", "child", "bits_changed", "near_missed_held", "far_missed_held",
            "middle_kept"]                                               # OUT's
 FRESH_COLUMNS = ["controller", "child", "held_of_100", "x_near", "x_middle", "x_far"]
+CONFIRM_COLUMNS = ["controller", "child", "test_seed", "held_of_1000", "x_near", "x_middle",
+                   "x_far"]
+PATHS = ROOT / "results" / "studies" / "edge_mutants_paths.csv"
+ACROSS = (-0.4, -0.2, 0.0, 0.2, 0.4)    # z, m: where the path's x is read
 
 
 def band_of(trial) -> str:
@@ -152,21 +161,48 @@ def confirm_part():
     print(f"wrote {CONFIRM.relative_to(ROOT)}")
 
 
+def crossings(path) -> list:
+    """The path's x (m) at each z of ACROSS: that of its point nearest that z."""
+    return [float(path[int(abs(path[:, 1] - z).argmin()), 0]) for z in ACROSS]
+
+
+def paths_part():
+    """Where the path without a cube of each parent and child in CONFIRM crosses ACROSS."""
+    confirmed = read_counts(CONFIRM, CONFIRM_COLUMNS, ["child", "held_of_1000"],
+                            "python studies/edge_mutants.py confirm")
+    rows = []
+    for name, path in CONTROLLERS:
+        setup, genome, children = family(path)
+        for r in (r for r in confirmed if r["controller"] == name):
+            k = int(r["child"])
+            xs = crossings(sweep(setup, genome if k < 0 else children[k]))
+            rows.append(dict(controller=name, child=k, held_of_1000=int(r["held_of_1000"]),
+                             **{f"x_at_z_{z:+.1f}": round(x, 3) for z, x in zip(ACROSS, xs)}))
+            print(rows[-1], flush=True)
+    write_csv(PATHS, rows)
+    print(f"wrote {PATHS.relative_to(ROOT)}")
+
+
 def main(argv):
     if argv and argv[0] in ("-h", "--help"):
         print(__doc__)
     elif argv == ["fresh"]:
         fresh_part()
         confirm_part()
+        paths_part()
     elif argv == ["confirm"]:
         confirm_part()
+        paths_part()
+    elif argv == ["paths"]:
+        paths_part()
     elif argv:
-        raise SystemExit(f"studies/edge_mutants.py: expected nothing, 'fresh' or 'confirm', got "
-                         f"{' '.join(argv)}")
+        raise SystemExit(f"studies/edge_mutants.py: expected nothing, 'fresh', 'confirm' or "
+                         f"'paths', got {' '.join(argv)}")
     else:
         children_part()
         fresh_part()
         confirm_part()
+        paths_part()
 
 
 if __name__ == "__main__":

@@ -207,7 +207,9 @@ def test_edge_mutants_runs_children_holding_two_edge_cubes_then_confirms_the_bes
     fresh = [dict(controller="a", child=str(k), held_of_100=str(n))
              for k, n in ((-1, 90), (3, 40), (5, 45), (8, 40), (9, 41), (12, 30))]
     assert edge_mutants.best_children(fresh, "a") == [5, 9, 3]    # the parent is not a child
-    with pytest.raises(SystemExit, match="expected nothing, 'fresh' or 'confirm', got 7"):
+    path = np.array([(0.7, -0.6), (0.8, -0.39), (0.9, -0.1), (1.0, 0.21), (1.1, 0.6)])
+    assert edge_mutants.crossings(path) == [0.8, 0.9, 0.9, 1.0, 1.0]    # the nearest point's x
+    with pytest.raises(SystemExit, match="expected nothing, 'fresh', 'confirm' or 'paths', got 7"):
         edge_mutants.main(["7"])
 
 
@@ -216,7 +218,8 @@ def test_the_mutant_studies_refuse_a_missing_or_edited_table_before_any_work(tmp
     # the committed tables are what the readers ask for
     for table, columns, children in ((band_mutants.OUT, band_mutants.COLUMNS, 101 * 3),
                                      (edge_mutants.OUT, edge_mutants.COLUMNS, 101 * 2),
-                                     (edge_mutants.FRESH, edge_mutants.FRESH_COLUMNS, 46)):
+                                     (edge_mutants.FRESH, edge_mutants.FRESH_COLUMNS, 46),
+                                     (edge_mutants.CONFIRM, edge_mutants.CONFIRM_COLUMNS, 8)):
         assert len(read_counts(table, columns, ["child"], "it")) == children
     monkeypatch.setattr(edge_mutants, "OUT", tmp_path / "edge_mutants.csv")
     with pytest.raises(SystemExit, match="edge_mutants.csv is missing: run python studies/edge"):
