@@ -8,7 +8,10 @@ palm's x-z path until the plane goes (§3.2: what holds the cube then is what th
 tests), and counts the cubes held by the distance from the cube's centre to the nearest
 point of the path. Writes results/studies/sweep.csv, a row a genome and band of distance,
 prints them, and draws each genome's path over its cubes, held and missed, in
-results/studies/sweep.png (a few seconds a genome on one core):
+results/studies/sweep.png (a few seconds a genome on one core). Then, for every finished
+§4.3 replication in results/4.3/, the best genome of every EVERY-th generation: where its
+path crosses z = 0 (the area's middle line across x) beside its test success, in
+results/studies/sweep_history.csv (about a minute):
 
     python studies/sweep.py
 """
@@ -27,6 +30,8 @@ from world import World  # noqa: E402
 
 OUT = ROOT / "results" / "studies" / "sweep.csv"
 PICTURE = OUT.with_suffix(".png")
+HISTORY = ROOT / "results" / "studies" / "sweep_history.csv"
+EVERY = 10                      # generations between the genomes the history reads
 EDGES = (0.1, 0.2, 0.3)         # m, bands of distance to the path: 0-0.1, ..., 0.3 and beyond
                                 # (the cube's half side is 0.1 m, §4.3)
 
@@ -93,6 +98,30 @@ def draw(panels, png: Path) -> Path:
     return png
 
 
+def crossing(path: np.ndarray, z: float = 0.0) -> float:
+    """The path's x (m) at its point nearest `z`."""
+    return float(path[int(np.abs(path[:, 1] - z).argmin()), 0])
+
+
+def history() -> list:
+    """A row for every EVERY-th generation (and the last) of each finished §4.3 replication
+    in results/4.3/: its best's test success and where its path crosses z = 0."""
+    rows = []
+    for folder in sorted((ROOT / "results" / "4.3").glob("seed-*"),
+                         key=lambda f: int(f.name.removeprefix("seed-"))):
+        stats = runs.read_stats(folder / "stats.csv")
+        planned = grasp.setup_from_dict(runs.load_genome(folder / "genomes" / "gen-0000.npz")[1])
+        if len(stats) < planned.generations:
+            continue                            # still running: its history comes when done
+        for g in sorted({*range(0, len(stats), EVERY), len(stats) - 1}):
+            genome, saved = runs.load_genome(folder / "genomes" / f"gen-{g:04d}.npz")
+            rows.append(dict(seed=folder.name.removeprefix("seed-"), generation=g,
+                             test_success=float(stats[g][4]),
+                             x_at_z_0=round(crossing(sweep(grasp.setup_from_dict(saved),
+                                                          genome)), 3)))
+    return rows
+
+
 def main():
     no_arguments(__doc__)
     measured = read_counts(REGIONS, COLUMNS, ["test_seed", "trial", "held"],
@@ -114,6 +143,15 @@ def main():
         panels.append((name, path, cubes))
     write_csv(OUT, rows)
     print(f"wrote {OUT.relative_to(ROOT)}, {draw(panels, PICTURE).relative_to(ROOT)}")
+    past = history()
+    write_csv(HISTORY, past)
+    for name, (lo, hi) in {"outside the area (x < 0.75 m)": (-np.inf, 0.75),
+                           "in its near band (0.75-0.875 m)": (0.75, 0.875),
+                           "in its x middle (>= 0.875 m)": (0.875, np.inf)}.items():
+        inside = [r["test_success"] for r in past if lo <= r["x_at_z_0"] < hi]
+        mean = f"mean test success {np.mean(inside):.1f}%" if inside else "none"
+        print(f"bests whose path crosses z = 0 {name}: {len(inside)}, {mean}")
+    print(f"wrote {HISTORY.relative_to(ROOT)}")
 
 
 if __name__ == "__main__":

@@ -247,6 +247,7 @@ def test_sweep_measures_each_cube_from_the_nearest_point_of_the_path_in_bands():
     assert sweep.counts([0.05, 0.1, 0.15, 0.35, 2.0], [1, 0, 1, 1, 0]) == [
         [1, 1], [1, 2], [0, 0], [1, 2]]
     assert sweep.band_names() == ["0.0-0.1 m", "0.1-0.2 m", "0.2-0.3 m", ">= 0.3 m"]
+    assert sweep.crossing(path) == 0.8 and sweep.crossing(path, 0.45) == 1.0
 
 
 def test_sweep_draws_one_panel_a_genome(tmp_path):
