@@ -11,10 +11,13 @@ prints them, and draws each genome's path over its cubes, held and missed, in
 results/studies/sweep.png (a few seconds a genome on one core). Then, for every finished
 §4.3 replication in results/4.3/, the best genome of every EVERY-th generation: where its
 path crosses z = 0 (the area's middle line across x) beside its test success, in
-results/studies/sweep_history.csv (about a minute):
+results/studies/sweep_history.csv (about a minute). Last, where the paths of RANDOM random
+genomes (generation 0's kind) go, at §4.3's base twist and either side of it (A2; 198 deg is
+the most that clears every test cube): results/studies/sweep_random.csv (about a minute):
 
     python studies/sweep.py
 """
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -22,6 +25,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+import ga  # noqa: E402
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from studies import no_arguments, read_counts, write_csv  # noqa: E402
@@ -32,6 +36,9 @@ OUT = ROOT / "results" / "studies" / "sweep.csv"
 PICTURE = OUT.with_suffix(".png")
 HISTORY = ROOT / "results" / "studies" / "sweep_history.csv"
 EVERY = 10                      # generations between the genomes the history reads
+RANDOMS = ROOT / "results" / "studies" / "sweep_random.csv"
+RANDOM = 60                     # random genomes, each bit 0 or 1 with probability 1/2 (§3.2)
+TWISTS = (180.0, 195.0, 198.0)  # deg, A2's base twist: §4.3's 195 and either side
 EDGES = (0.1, 0.2, 0.3)         # m, bands of distance to the path: 0-0.1, ..., 0.3 and beyond
                                 # (the cube's half side is 0.1 m, §4.3)
 
@@ -122,6 +129,29 @@ def history() -> list:
     return rows
 
 
+def in_area(path: np.ndarray) -> bool:
+    """Whether the path passes over §4.3's area (x 0.75-1.25 m, z -0.5-0.5 m) at any step."""
+    return bool(((path[:, 0] >= 0.75) & (path[:, 0] <= 1.25) & (np.abs(path[:, 1]) <= 0.5)).any())
+
+
+def random_paths() -> list:
+    """A row for each of RANDOM random genomes at each of TWISTS: where its path crosses z = 0
+    and whether it ever passes over the area."""
+    name = "results/4.3/seed-1/genomes/gen-0000.npz"      # for §4.3's setup and genome size
+    genome, saved = runs.load_genome(ROOT / name)
+    setup = grasp.setup_from_dict(saved)
+    genomes = ga.random_population(np.random.default_rng(7), RANDOM, genome.size)
+    rows = []
+    for twist in TWISTS:
+        turned = dataclasses.replace(setup, physics=dataclasses.replace(setup.physics,
+                                                                        base_twist=twist))
+        for k, g in enumerate(genomes):
+            path = sweep(turned, g)
+            rows.append(dict(base_twist=twist, genome=k, x_at_z_0=round(crossing(path), 3),
+                             over_the_area=int(in_area(path))))
+    return rows
+
+
 def main():
     no_arguments(__doc__)
     measured = read_counts(REGIONS, COLUMNS, ["test_seed", "trial", "held"],
@@ -152,6 +182,15 @@ def main():
         mean = f"mean test success {np.mean(inside):.1f}%" if inside else "none"
         print(f"bests whose path crosses z = 0 {name}: {len(inside)}, {mean}")
     print(f"wrote {HISTORY.relative_to(ROOT)}")
+    randoms = random_paths()
+    write_csv(RANDOMS, randoms)
+    for twist in TWISTS:
+        mine = [r for r in randoms if r["base_twist"] == twist]
+        xs = np.percentile([r["x_at_z_0"] for r in mine], [25, 50, 75])
+        print(f"{RANDOM} random genomes at base twist {twist:g}: their paths cross z = 0 at x "
+              f"{xs[0]:.2f}, {xs[1]:.2f}, {xs[2]:.2f} m (quartiles); "
+              f"{sum(r['over_the_area'] for r in mine)} pass over the area")
+    print(f"wrote {RANDOMS.relative_to(ROOT)}")
 
 
 if __name__ == "__main__":

@@ -248,6 +248,7 @@ def test_sweep_measures_each_cube_from_the_nearest_point_of_the_path_in_bands():
         [1, 1], [1, 2], [0, 0], [1, 2]]
     assert sweep.band_names() == ["0.0-0.1 m", "0.1-0.2 m", "0.2-0.3 m", ">= 0.3 m"]
     assert sweep.crossing(path) == 0.8 and sweep.crossing(path, 0.45) == 1.0
+    assert sweep.in_area(path) and not sweep.in_area(path - (0.3, 0.0))
 
 
 def test_sweep_draws_one_panel_a_genome(tmp_path):
