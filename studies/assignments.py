@@ -2,8 +2,9 @@
 replayed in changed worlds (exercise 2), without some of their inputs (exercise 3), with
 their memory taken away (exercise 5), on cylinders, an object they never met (exercise 6,
 whose reference solution this file holds), seven §4.2 controllers' bars counted by their
-starting orientation (exercise 7), and two §4.3 controllers' cubes moved (exercise 8). Writes results/studies/assignments.csv; run from
-the repository root (about 25 minutes on one core):
+starting orientation (exercise 7), and two §4.3 controllers' cubes moved (exercise 8).
+Writes results/studies/assignments.csv; run from the repository root (about 25 minutes on
+one core):
 
     python studies/assignments.py        # every exercise
     python studies/assignments.py 7      # exercise 7 again; the other rows are kept

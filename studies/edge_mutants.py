@@ -7,7 +7,7 @@ band of yaw lost another. Here, for a §4.3 controller, it makes MUTANTS childre
 makes them (each bit replaced by a random one with probability 0.02) and runs each on three
 sets of test cubes: the first CUBES test cubes at the near x edge that the parent misses,
 the first CUBES at the far x edge that it misses, and the first CUBES in the x middle that
-it holds (the bands of regions.py). A child that holds a cube of an edge set has a way of
+it holds (the x bands of figures.py, which --replay and regions.py count). A child that holds a cube of an edge set has a way of
 grasping there within one generation's reach; how many of the middle set it keeps says
 what that costs. Writes results/studies/edge_mutants.csv (a row a child, the parent's own
 row first) and prints the counts (5-10 minutes a controller on one core).
@@ -36,7 +36,7 @@ import grasp  # noqa: E402
 from figures import X_BANDS, band_counts  # noqa: E402
 from studies import read_counts, write_csv  # noqa: E402
 from studies.assignments import FRESH_SEED  # noqa: E402
-from studies.sweep import sweep  # noqa: E402
+from studies.sweep import crossing, sweep  # noqa: E402
 from studies.fresh_trials import LARGE  # noqa: E402
 from studies.band_mutants import MUTANTS, family, held  # noqa: E402
 from world import World  # noqa: E402
@@ -60,8 +60,7 @@ ACROSS = (-0.4, -0.2, 0.0, 0.2, 0.4)    # z, m: where the path's x is read
 
 
 def band_of(trial) -> str:
-    """'near', 'middle' or 'far': the x band of the cube's place (regions.py's, upper edge
-    of the area in the far band)."""
+    """'near', 'middle' or 'far': the x band of the cube's place (figures.X_BANDS)."""
     return "near" if trial.x < NEAR[1] else "middle" if trial.x < MIDDLE[1] else "far"
 
 
@@ -163,7 +162,7 @@ def confirm_part():
 
 def crossings(path) -> list:
     """The path's x (m) at each z of ACROSS: that of its point nearest that z."""
-    return [float(path[int(abs(path[:, 1] - z).argmin()), 0]) for z in ACROSS]
+    return [crossing(path, z) for z in ACROSS]
 
 
 def paths_part():
