@@ -152,8 +152,8 @@ def random_paths() -> list:
     return rows
 
 
-def main():
-    no_arguments(__doc__)
+def distances_part():
+    """Held cubes by distance to the path, for each genome of regions.csv, and the picture."""
     measured = read_counts(REGIONS, COLUMNS, ["test_seed", "trial", "held"],
                            "python studies/regions.py FILE")
     rows, panels = [], []
@@ -173,6 +173,9 @@ def main():
         panels.append((name, path, cubes))
     write_csv(OUT, rows)
     print(f"wrote {OUT.relative_to(ROOT)}, {draw(panels, PICTURE).relative_to(ROOT)}")
+
+
+def history_part():
     past = history()
     write_csv(HISTORY, past)
     for name, (lo, hi) in {"outside the area (x < 0.75 m)": (-np.inf, 0.75),
@@ -182,6 +185,9 @@ def main():
         mean = f"mean test success {np.mean(inside):.1f}%" if inside else "none"
         print(f"bests whose path crosses z = 0 {name}: {len(inside)}, {mean}")
     print(f"wrote {HISTORY.relative_to(ROOT)}")
+
+
+def random_part():
     randoms = random_paths()
     write_csv(RANDOMS, randoms)
     for twist in TWISTS:
@@ -191,6 +197,16 @@ def main():
               f"{xs[0]:.2f}, {xs[1]:.2f}, {xs[2]:.2f} m (quartiles); "
               f"{sum(r['over_the_area'] for r in mine)} pass over the area")
     print(f"wrote {RANDOMS.relative_to(ROOT)}")
+
+
+def main():
+    no_arguments(__doc__)
+    try:
+        distances_part()
+        history_part()
+        random_part()
+    except runs.UsageError as e:        # a damaged or missing genome file: named, not traced
+        raise SystemExit(str(e)) from None
 
 
 if __name__ == "__main__":
