@@ -7,10 +7,11 @@ band of yaw lost another. Here, for a §4.3 controller, it makes MUTANTS childre
 makes them (each bit replaced by a random one with probability 0.02) and runs each on three
 sets of test cubes: the first CUBES test cubes at the near x edge that the parent misses,
 the first CUBES at the far x edge that it misses, and the first CUBES in the x middle that
-it holds (the x bands of figures.py, which --replay and regions.py count). A child that holds a cube of an edge set has a way of
-grasping there within one generation's reach; how many of the middle set it keeps says
-what that costs. Writes results/studies/edge_mutants.csv (a row a child, the parent's own
-row first) and prints the counts (5-10 minutes a controller on one core).
+it holds (the x bands of figures.py, which --replay and regions.py count). A child that
+holds a cube of an edge set has a way of grasping there within one generation's reach; how
+many of the middle set it keeps says what that costs. Writes
+results/studies/edge_mutants.csv (a row a child, the parent's own row first) and prints the
+counts (5-10 minutes a controller on one core).
 
 Then, since those cubes are among the test cubes, the parent and each child that held two
 or more edge cubes are run on 100 cubes they were never picked on (--test-seed 12345),
@@ -18,9 +19,9 @@ counted by x band: results/studies/edge_mutants_fresh.csv (about 10 minutes more
 those children are the best of many on those 100 cubes, each parent and its BEST children
 there are run on 1,000 cubes of a third seed (2026, as fresh_trials.py's large draw):
 results/studies/edge_mutants_confirm.csv (about 15 minutes). And for those parents and
-children, where the hand's path without a cube (studies/sweep.py) crosses five lines across
-the area: its x at z -0.4, -0.2, 0, 0.2 and 0.4 m, in results/studies/edge_mutants_paths.csv
-(seconds).
+all 100 children, where the hand's path without a cube (studies/sweep.py) crosses five
+lines across the area: its x at z -0.4, -0.2, 0, 0.2 and 0.4 m, in
+results/studies/edge_mutants_paths.csv (a minute).
 
     python studies/edge_mutants.py           # all four
     python studies/edge_mutants.py fresh     # the second, third and fourth parts again
@@ -29,6 +30,8 @@ the area: its x at z -0.4, -0.2, 0, 0.2 and 0.4 m, in results/studies/edge_mutan
 """
 import sys
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -166,18 +169,32 @@ def crossings(path) -> list:
 
 
 def paths_part():
-    """Where the path without a cube of each parent and child in CONFIRM crosses ACROSS."""
+    """Where the path without a cube of each parent and of each of its MUTANTS children
+    crosses ACROSS, with the held_of_1000 of those in CONFIRM (blank for the others)."""
     confirmed = read_counts(CONFIRM, CONFIRM_COLUMNS, ["child", "held_of_1000"],
                             "python studies/edge_mutants.py confirm")
+    measured = read_counts(OUT, COLUMNS, ["child", "middle_kept"], "python studies/edge_mutants.py")
     rows = []
     for name, path in CONTROLLERS:
         setup, genome, children = family(path)
-        for r in (r for r in confirmed if r["controller"] == name):
-            k = int(r["child"])
-            xs = crossings(sweep(setup, genome if k < 0 else children[k]))
-            rows.append(dict(controller=name, child=k, held_of_1000=int(r["held_of_1000"]),
+        held_of = {int(r["child"]): r["held_of_1000"] for r in confirmed
+                   if r["controller"] == name}
+        kept = {int(r["child"]): int(r["middle_kept"]) for r in measured if r["controller"] == name}
+        for k, g in enumerate([genome, *children], start=-1):
+            xs = crossings(sweep(setup, g))
+            rows.append(dict(controller=name, child=k, held_of_1000=held_of.get(k, ""),
                              **{f"x_at_z_{z:+.1f}": round(x, 3) for z, x in zip(ACROSS, xs)}))
-            print(rows[-1], flush=True)
+        parent, mine = rows[-MUTANTS - 1], rows[-MUTANTS:]
+        moved = [100 * (r["x_at_z_+0.0"] - parent["x_at_z_+0.0"]) for r in mine]
+        tenth, median, ninetieth = np.percentile(moved, [10, 50, 90])
+        print(f"{name}: its {MUTANTS} children's paths cross z = 0 {tenth:+.1f}, {median:+.1f}, "
+              f"{ninetieth:+.1f} cm (10th, 50th, 90th percentile) from where the parent's does",
+              flush=True)
+        for what, near in (("within 5 cm of it", True), ("5 cm or more from it", False)):
+            these = [k for k, m in enumerate(moved) if (abs(m) < 5) == near]
+            print(f"  {len(these)} cross {what}: {sum(kept[k] >= 8 for k in these)} keep 8 or "
+                  f"more of the {CUBES} middle cubes, {sum(kept[k] == 0 for k in these)} none",
+                  flush=True)
     write_csv(PATHS, rows)
     print(f"wrote {PATHS.relative_to(ROOT)}")
 
