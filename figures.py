@@ -120,25 +120,39 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=runs.say,
     return rate
 
 
-# §4.3's area (x 0.75-1.25 m, z -0.5-0.5 m) in bands, a quarter of its width at each edge:
-# where a §4.3 controller holds the cube (--replay; studies/regions.py; ASSIGNMENTS.md, ex. 8)
+AREA_X, AREA_Z = (0.75, 1.25), (-0.5, 0.5)  # m: §4.3's area, where grasp.draw_trials puts the cube
+# The area in bands, a quarter of its width at each edge: where a §4.3 controller holds the
+# cube (--replay; studies/regions.py; ASSIGNMENTS.md, exercise 8)
 X_BANDS = {"x near (0.75-0.875 m)": (0.75, 0.875), "x middle (0.875-1.125 m)": (0.875, 1.125),
            "x far (1.125-1.25 m)": (1.125, 1.25)}
 Z_BANDS = {"z side (-0.5 to -0.25 m)": (-0.5, -0.25), "z middle (-0.25-0.25 m)": (-0.25, 0.25),
            "z side (0.25-0.5 m)": (0.25, 0.5)}
 
 
-def band_counts(rows, key: str, bands: dict) -> dict:
-    """{band: (held, trials)} of `rows` (dicts with x, z, held), by `key` ("x" or "z"): each
-    band holds its lower edge; the first also what lies below it and the last what lies
-    above (a cube moved out of the area by --shift counts in the edge band it went past)."""
+def band_of(value: float, bands: dict) -> str:
+    """The name of the band of `bands` that holds `value`: each band holds its lower edge; the
+    first also what lies below it and the last what lies above (a cube moved out of the
+    area by --shift counts in the edge band it went past)."""
     inner = [lo for lo, _ in bands.values()][1:]
+    return list(bands)[bisect.bisect_right(inner, value)]
+
+
+def band_counts(rows, key: str, bands: dict) -> dict:
+    """{band: (held, trials)} of `rows` (dicts with x, z, held), by `key` ("x" or "z"), each
+    row in the band band_of gives it."""
     counts = {name: [0, 0] for name in bands}
     for row in rows:
-        band = counts[list(bands)[bisect.bisect_right(inner, row[key])]]
+        band = counts[band_of(row[key], bands)]
         band[0] += int(row["held"])
         band[1] += 1
     return {name: tuple(c) for name, c in counts.items()}
+
+
+def outline_area(ax):
+    """§4.3's area, dashed, on an x-z plot (Figure 11, studies/sweep.py)."""
+    import matplotlib.pyplot as plt
+    ax.add_patch(plt.Rectangle((AREA_X[0], AREA_Z[0]), AREA_X[1] - AREA_X[0],
+                               AREA_Z[1] - AREA_Z[0], fill=False, ls="--", color="0.5"))
 
 
 def yaw_bands(bars) -> list:
@@ -378,7 +392,7 @@ def trajectory(path, out_png: Path, n_trials: int = 10) -> Path:
             ax.plot(*footprint(trial).T, color=colour, lw=0.8, alpha=0.6)
             if out.first_touch >= 0:
                 ax.plot(*xyz[out.first_touch, [0, 2]], "o", color=colour, ms=4)
-    ax.add_patch(plt.Rectangle((0.75, -0.5), 0.5, 1.0, fill=False, ls="--", color="0.5"))
+    outline_area(ax)
     ax.set(xlabel="x (m)", ylabel="z (m)", aspect="equal",    # dashed: §4.3's area
            title="Figure 11: hand (palm) path; thick: no object\n"
                  "outline: the cube at the start; dot: a finger first touches it")

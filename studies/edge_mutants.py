@@ -36,7 +36,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
-from figures import X_BANDS, band_counts  # noqa: E402
+from figures import X_BANDS, band_counts, band_of  # noqa: E402
 from studies import read_counts, write_csv  # noqa: E402
 from studies.assignments import FRESH_SEED  # noqa: E402
 from studies.sweep import crossing, sweep  # noqa: E402
@@ -46,7 +46,7 @@ from world import World  # noqa: E402
 
 CONTROLLERS = (("seed 2, gen 53", "results/4.3/seed-2/genomes/gen-0053.npz"),  # shipped
                ("seed 4, gen 140", "results/4.3/seed-4/genomes/gen-0140.npz"))
-NEAR, MIDDLE, FAR = X_BANDS.values()    # x, m: (0.75, 0.875), (0.875, 1.125), (1.125, 1.25)
+EDGE = dict(zip(X_BANDS, ("near", "middle", "far")))   # the short names of the x bands
 CUBES = 10                      # test cubes in each set
 CHOSEN = 2                      # edge cubes a child must hold to be run on fresh cubes
 BEST = 3                        # children of each parent confirmed on LARGE's 1,000 cubes
@@ -62,17 +62,12 @@ PATHS = ROOT / "results" / "studies" / "edge_mutants_paths.csv"
 ACROSS = (-0.4, -0.2, 0.0, 0.2, 0.4)    # z, m: where the path's x is read
 
 
-def band_of(trial) -> str:
-    """'near', 'middle' or 'far': the x band of the cube's place (figures.X_BANDS)."""
-    return "near" if trial.x < NEAR[1] else "middle" if trial.x < MIDDLE[1] else "far"
-
-
 def cube_sets(setup, genome, w) -> dict:
     """{'near': the first CUBES test cubes at the near edge the parent misses, 'far': those at
     the far edge, 'middle': the first CUBES in the x middle it holds}."""
     sets = {"near": [], "middle": [], "far": []}
     for trial in grasp.test_trials("4.3", setup.test_trials):
-        band = band_of(trial)
+        band = EDGE[band_of(trial.x, X_BANDS)]
         if len(sets[band]) < CUBES and held(setup, genome, [trial], w)[0] == (band == "middle"):
             sets[band].append(trial)
         if all(len(cubes) == CUBES for cubes in sets.values()):

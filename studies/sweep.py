@@ -25,6 +25,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+import figures  # noqa: E402
 import ga  # noqa: E402
 import grasp  # noqa: E402
 import runs  # noqa: E402
@@ -92,7 +93,7 @@ def draw(panels, png: Path) -> Path:
         ax.plot(xz[~held, 0], xz[~held, 1], "o", mfc="none", mec="0.6", ms=3.5)
         ax.plot(xz[held, 0], xz[held, 1], "o", color="tab:green", ms=3.5)
         ax.plot(path[:, 0], path[:, 1], "k", lw=2)
-        ax.add_patch(plt.Rectangle((0.75, -0.5), 0.5, 1.0, fill=False, ls="--", color="0.5"))
+        figures.outline_area(ax)
         ax.set(xlabel="x (m)", aspect="equal", xlim=(0.5, 1.35), ylim=(-0.7, 0.7),
                title=f"{label(name)}\n{held.sum()} of {len(held)} held")
         ax.title.set_fontsize(8)
@@ -117,8 +118,7 @@ def history() -> list:
     for folder in sorted((ROOT / "results" / "4.3").glob("seed-*"),
                          key=lambda f: int(f.name.removeprefix("seed-"))):
         stats = runs.read_stats(folder / "stats.csv")
-        planned = grasp.setup_from_dict(runs.load_genome(folder / "genomes" / "gen-0000.npz")[1])
-        if len(stats) < planned.generations:
+        if len(stats) < figures.planned_generations(folder, len(stats)):
             continue                            # still running: its history comes when done
         for g in sorted({*range(0, len(stats), EVERY), len(stats) - 1}):
             genome, saved = runs.load_genome(folder / "genomes" / f"gen-{g:04d}.npz")
@@ -130,8 +130,10 @@ def history() -> list:
 
 
 def in_area(path: np.ndarray) -> bool:
-    """Whether the path passes over §4.3's area (x 0.75-1.25 m, z -0.5-0.5 m) at any step."""
-    return bool(((path[:, 0] >= 0.75) & (path[:, 0] <= 1.25) & (np.abs(path[:, 1]) <= 0.5)).any())
+    """Whether the path passes over §4.3's area (figures.AREA_X, AREA_Z) at any step."""
+    (x_lo, x_hi), (z_lo, z_hi) = figures.AREA_X, figures.AREA_Z
+    x, z = path[:, 0], path[:, 1]
+    return bool(((x >= x_lo) & (x <= x_hi) & (z >= z_lo) & (z <= z_hi)).any())
 
 
 def random_paths() -> list:
