@@ -273,6 +273,63 @@ def test_sweep_refuses_a_damaged_regions_table_before_any_work(tmp_path, monkeyp
         sweep.main()
 
 
+def test_misses_sorts_each_trial_by_how_it_ended():
+    from studies import misses
+    end = lambda **kw: misses.ending(grasp.Outcome(**{"grasped": 0, "touches": 0, "height": 0.1,
+                                                      **kw}), remove_at=700)
+    assert end(first_touch=-1) == "not touched"
+    assert end(first_touch=700, grasped=1, held=True) == "not touched"   # met only in its fall
+    assert end(first_touch=699) == "not grasped"
+    assert end(first_touch=10, grasped=1, held=False) == "not held"
+    assert end(first_touch=10, grasped=1, held=True) == "held"
+    path = np.array([(0.8, -0.5), (0.8, 0.0), (1.0, 0.5)])
+    assert misses.nearest_x(path, 0.9, 0.1) == 0.8 and misses.nearest_x(path, 1.2, 0.6) == 1.0
+
+
+def test_misses_summary_counts_the_strip_by_side_and_the_cubes_rise():
+    from studies import misses
+    row = dict(band="0.0-0.1 m", beyond=1, first_touch=100, last_touch=400,
+               touched_when_the_plane_went=0, rose=0.02, moved=0.5, ending="not grasped")
+    rows = [row, {**row, "beyond": 0, "rose": 0.1, "moved": 0.7},
+            {**row, "rose": 0.4, "last_touch": 699, "touched_when_the_plane_went": 1,
+             "ending": "held"},
+            {**row, "band": ">= 0.3 m", "first_touch": -1, "ending": "not touched"}]
+    lines = misses.summary("results/4.3/seed-2/genomes/gen-0053.npz", rows)
+    assert lines[0] == ("seed 2, gen 53: within 0.3 m of its path, 3 cubes: not touched 0, "
+                        "not grasped 2, not held 0, held 1")
+    assert lines[1].endswith("2 cubes: not touched 0, not grasped 1, not held 0, held 1")
+    assert lines[3].endswith("1 cubes: not touched 1, not grasped 0, not held 0, held 0")
+    assert lines[4].endswith("0.0-0.1 m 1/2, 0/1, 0.1-0.2 m 0/0, 0/0, 0.2-0.3 m 0/0, 0/0")
+    assert "rose 0.06 m, moved 0.60 m; touched when the plane went: 0" in lines[5]
+    assert lines[6].split() == "rose < 0.05 m: 1, 0.05-0.15 m: 1, >= 0.15 m: 0".split()
+    assert "touched from step 100 to 699" in lines[7]
+
+
+def test_misses_replays_a_cube_as_regions_recorded_it_and_refuses_one_it_does_not(monkeypatch):
+    from studies import misses
+    name = "results/4.3/seed-2/genomes/gen-0053.npz"
+    recorded = [r for r in read_counts(misses.REGIONS, misses.COLUMNS, ["held"], "regions")
+                if r["genome"] == name and r["test_seed"] == "2004"][:2]
+    assert [r["held"] for r in recorded] == ["0", "1"]
+    rows = misses.replay(name, recorded)
+    assert [r["ending"] for r in rows][1] == "held" and rows[0]["ending"] != "held"
+    assert rows[1]["touched_when_the_plane_went"] == 1 and rows[1]["rose"] >= 0.15
+    with pytest.raises(SystemExit, match="test seed 2004 trial 1: held 0 in regions.csv but "
+                                         "'held' now; run python studies/regions.py"):
+        misses.replay(name, [{**recorded[1], "held": "0"}])
+
+
+def test_misses_refuses_a_damaged_regions_table_before_any_work(tmp_path, monkeypatch):
+    from studies import misses, regions
+    table = tmp_path / "regions.csv"
+    table.write_text(",".join(regions.COLUMNS) + "\nresults/best-4.3.npz,2004,x,1.0,0.0,1\n")
+    monkeypatch.setattr(misses, "REGIONS", table)
+    monkeypatch.setattr(misses, "replay", lambda *a: pytest.fail("replayed"))
+    monkeypatch.setattr(sys, "argv", ["studies/misses.py"])
+    with pytest.raises(SystemExit, match="line 2: trial is 'x', not a whole number"):
+        misses.main()
+
+
 def test_fresh_trials_explains_itself_and_refuses_a_damaged_table_before_any_work(
         tmp_path, monkeypatch, capsys):
     from studies import fresh_trials

@@ -1,0 +1,155 @@
+"""How does a §4.3 controller miss the cubes beside its sweep? (RESULTS.md, §4.3)
+
+studies/sweep.py found that each §4.3 best holds cubes only within about 0.3 m of its one
+path without a cube (its strip), and even there no more than half of them. For each genome
+that studies/regions.py has measured, this script replays the same 200 cubes (the 100 test
+trials and 100 of --test-seed 12345) and says how each trial ended (§3.2: the plane goes at
+step 700 of 800; A7: a grasp counts if the cube is at least GRASP_HEIGHT up and touched at
+the end, and was touched at every step after the plane went):
+
+    not touched   no finger touched the cube before the plane went
+    not grasped   touched, but at the end the cube is below GRASP_HEIGHT or not touched
+    not held      grasped at the end, but let go of at some step after the plane went
+    held          what the test counts (regions.csv's "held": checked, trial by trial)
+
+beside the cube's distance to the path (in sweep.py's bands), the side of the path it lies
+on (beyond: farther from the arm in x than the path's nearest point), and what happened to
+it while the plane was there: the first and last steps a finger touched it, whether one
+touched it at the last step, how high its centre rose above its resting height and how far
+across the plane it had been moved when the plane went. Writes results/studies/misses.csv,
+a row a trial, and prints each genome's endings inside its strip, by side, and beyond it.
+Run from the repository root after regions.py (about half a minute a genome on one core):
+
+    python studies/misses.py
+"""
+import math
+import statistics
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+import grasp  # noqa: E402
+import runs  # noqa: E402
+from studies import no_arguments, read_counts, write_csv  # noqa: E402
+from studies.regions import COLUMNS, CSV as REGIONS  # noqa: E402
+from studies.sweep import EDGES, band_names, distance, label, sweep  # noqa: E402
+from world import world_for  # noqa: E402
+
+OUT = ROOT / "results" / "studies" / "misses.csv"
+ENDINGS = ("not touched", "not grasped", "not held", "held")
+STRIP = EDGES[-1]               # m: sweep.py's last band, the strip's half width
+OUTSIDE = band_names()[-1]      # that band's name, ">= 0.3 m"
+RISES = (0.05, 0.15)            # m, the cube's rise: < 0.05 pushed along the plane (a 20 cm cube
+                                # tipped onto its edge rises 0.04), 0.05-0.15 raised a little,
+                                # >= 0.15 lifted clear (GRASP_HEIGHT is 0.15 above its rest)
+
+
+def ending(out: grasp.Outcome, remove_at: int) -> str:
+    """Which of ENDINGS a trial's Outcome is."""
+    if out.first_touch < 0 or out.first_touch >= remove_at:
+        return "not touched"
+    if not out.grasped:
+        return "not grasped"
+    return "held" if out.held else "not held"
+
+
+def nearest_x(path, x: float, z: float) -> float:
+    """The x of the point of `path` (rows of x, z) nearest (x, z)."""
+    return float(path[((path[:, 0] - x) ** 2 + (path[:, 1] - z) ** 2).argmin(), 0])
+
+
+def replay(name: str, measured: list) -> list:
+    """A row for each of `name`'s trials in regions.csv's rows `measured`: how it ended."""
+    genome, saved = runs.load_genome(ROOT / name)
+    setup = grasp.setup_from_dict(saved)
+    path, world = sweep(setup, genome), world_for(setup.physics)
+    rows = []
+    for r in measured:
+        trial = grasp.test_trials(setup.exp, setup.test_trials, int(r["test_seed"]))[int(r["trial"])]
+        rest = trial.half_height()              # the cube's centre on the plane, m
+        seen = dict(rose=0.0, last_touch=-1)  # the cube while the plane is there
+
+        def look(step, world, inputs, outputs):
+            if step >= setup.remove_at:
+                return
+            (x, y, z), _ = world.client.getBasePositionAndOrientation(world.object)
+            seen["rose"] = max(seen["rose"], y - rest)
+            if world.touches()[1]:
+                seen["last_touch"] = step
+            if step == setup.remove_at - 1:
+                seen.update(moved=math.hypot(x - trial.x, z - trial.z))
+        out = grasp.run_trial(world, grasp.controller_for(setup, genome), trial, setup.steps,
+                              setup.remove_at, setup.experiment.sensors, on_step=look)
+        end, d = ending(out, setup.remove_at), distance(path, trial.x, trial.z)
+        if (end == "held") != (r["held"] == "1"):
+            raise SystemExit(f"{name}, test seed {r['test_seed']} trial {r['trial']}: held "
+                             f"{r['held']} in {REGIONS.name} but {end!r} now; run python "
+                             f"studies/regions.py {name} again to rewrite its rows")
+        rows.append(dict(genome=name, test_seed=r["test_seed"], trial=r["trial"],
+                         x=round(trial.x, 4), z=round(trial.z, 4),
+                         band=band_names()[int(np.searchsorted(EDGES, d, side="right"))],
+                         beyond=int(trial.x > nearest_x(path, trial.x, trial.z)),
+                         first_touch=out.first_touch, last_touch=seen["last_touch"],
+                         touched_when_the_plane_went=int(seen["last_touch"] == setup.remove_at - 1),
+                         rose=round(seen["rose"], 3), moved=round(seen["moved"], 3),
+                         ending=end))
+    return rows
+
+
+def tally(rows) -> str:
+    """'n cubes: not touched a, not grasped b, not held c, held d' of `rows`."""
+    return f"{len(rows)} cubes: " + ", ".join(
+        f"{e} {sum(r['ending'] == e for r in rows)}" for e in ENDINGS)
+
+
+def summary(name: str, rows: list) -> list:
+    """Lines saying how `name`'s trials ended inside its strip (by side of the path) and
+    beyond it, and what the cubes touched but not grasped were doing when the plane went."""
+    inside = [r for r in rows if r["band"] != OUTSIDE]
+    lines = [f"{label(name)}: within {STRIP:.1f} m of its path, {tally(inside)}",
+             f"    of these beyond the path, {tally([r for r in inside if r['beyond']])}",
+             f"    on the arm's side, {tally([r for r in inside if not r['beyond']])}",
+             f"    {OUTSIDE} from it, {tally([r for r in rows if r['band'] == OUTSIDE])}"]
+    held = lambda band, beyond: [r["ending"] == "held" for r in inside
+                                 if r["band"] == band and r["beyond"] == beyond]
+    lines.append("    held by distance, beyond the path / on the arm's side: " + ", ".join(
+        f"{band} {sum(held(band, 1))}/{len(held(band, 1))}, {sum(held(band, 0))}/"
+        f"{len(held(band, 0))}" for band in band_names()[:-1]))
+    for e in ("not grasped", "held"):
+        mine = [r for r in inside if r["ending"] == e]
+        if not mine:
+            continue
+        median = {k: statistics.median(r[k] for r in mine)
+                  for k in ("first_touch", "last_touch", "rose", "moved")}
+        lines.append(f"    {e} in the strip ({len(mine)}), medians: touched from step "
+                     f"{median['first_touch']:.0f} to {median['last_touch']:.0f}, rose "
+                     f"{median['rose']:.2f} m, moved {median['moved']:.2f} m; touched when the "
+                     f"plane went: {sum(r['touched_when_the_plane_went'] for r in mine)}")
+        if e == "not grasped":
+            rises = np.searchsorted(RISES, [r["rose"] for r in mine], side="right")
+            lines.append(f"        rose < {RISES[0]} m: {sum(rises == 0)}, {RISES[0]}-"
+                         f"{RISES[1]} m: {sum(rises == 1)}, >= {RISES[1]} m: {sum(rises == 2)}")
+    return lines
+
+
+def main():
+    no_arguments(__doc__)
+    measured = read_counts(REGIONS, COLUMNS, ["test_seed", "trial", "held"],
+                           "python studies/regions.py FILE")
+    rows = []
+    try:
+        for name in dict.fromkeys(r["genome"] for r in measured):
+            mine = replay(name, [r for r in measured if r["genome"] == name])
+            print("\n".join(summary(name, mine)))
+            rows += mine
+    except runs.UsageError as e:        # a damaged or missing genome file: named, not traced
+        raise SystemExit(str(e)) from None
+    write_csv(OUT, rows)
+    print(f"wrote {OUT.relative_to(ROOT)}")
+
+
+if __name__ == "__main__":
+    main()
