@@ -120,6 +120,14 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=runs.say,
     return rate
 
 
+# The contact sensors' names, in the order the controller reads them: §3.1's six, or §4.3's
+# eleven (world.World.contact_sensors_11: "in" faces the other finger)
+CONTACT_NAMES = {6: ("cyl 1", "cyl 2", "palm", "finger 1", "phalanx", "finger 2"),
+                 11: ("cyl 1", "cyl 2", "palm", *(f"{segment} {side}" for segment in
+                                                  ("finger 1", "phalanx", "finger 2")
+                                                  for side in ("in", "out")),
+                      "tip phalanx", "tip finger 2")}
+
 AREA_X, AREA_Z = (0.75, 1.25), (-0.5, 0.5)  # m: §4.3's area, where grasp.draw_trials puts the cube
 # The area in bands, a quarter of its width at each edge: where a §4.3 controller holds the
 # cube (--replay; studies/regions.py; ASSIGNMENTS.md, exercise 8)
@@ -415,10 +423,7 @@ def trial_plot(steps, setup, trial, index: int, out, png: Path) -> Path:
     height = np.array([s[3] for s in steps])
     t = np.arange(len(steps))
     touch = inputs[:, 9:]
-    names = (["cyl 1", "cyl 2", "palm", "finger 1", "phalanx", "finger 2"]
-             if touch.shape[1] == 6 else
-             ["cyl 1", "cyl 2", "palm"] + [f"{s} {side}" for s in ("finger 1", "phalanx", "finger 2")
-                                           for side in ("in", "out")] + ["tip phalanx", "tip finger 2"])
+    names = CONTACT_NAMES[touch.shape[1]]
     fig, axes = plt.subplots(3, 1, figsize=(9, 10), sharex=True,
                              gridspec_kw=dict(height_ratios=[1.2, 3, 1]))
     for j in range(touch.shape[1]):              # one row of marks per sensor while it fires

@@ -14,9 +14,10 @@ the end, and was touched at every step after the plane went):
 
 beside the cube's distance to the path (in sweep.py's bands), the side of the path it lies
 on (beyond: farther from the arm in x than the path's nearest point), and what happened to
-it while the plane was there: the first and last steps a finger touched it, whether one
-touched it at the last step, how high its centre rose above its resting height and how far
-across the plane it had been moved when the plane went. Writes results/studies/misses.csv,
+it while the plane was there: the first and last steps a finger touched it, where on the
+hand it was first met (the §4.3 contact sensors it made fire then), whether a finger touched
+it at the last step, how high its centre rose above its resting height and how far across
+the plane it had been moved when the plane went. Writes results/studies/misses.csv,
 a row a trial, and prints each genome's endings inside its strip, by side, and beyond it.
 Run from the repository root after regions.py (about half a minute a genome on one core):
 
@@ -36,7 +37,8 @@ import runs  # noqa: E402
 from studies import no_arguments, read_counts, write_csv  # noqa: E402
 from studies.regions import COLUMNS, CSV as REGIONS  # noqa: E402
 from studies.sweep import EDGES, band_names, distance, label, sweep  # noqa: E402
-from world import world_for  # noqa: E402
+from figures import CONTACT_NAMES  # noqa: E402
+from world import C_DISTANCE, C_LINK_A, C_POS_A, CONTACT_TOLERANCE, world_for  # noqa: E402
 
 OUT = ROOT / "results" / "studies" / "misses.csv"
 ENDINGS = ("not touched", "not grasped", "not held", "held")
@@ -61,6 +63,16 @@ def nearest_x(path, x: float, z: float) -> float:
     return float(path[((path[:, 0] - x) ** 2 + (path[:, 1] - z) ** 2).argmin(), 0])
 
 
+def meeting(world) -> str:
+    """The §4.3 contact sensors (figures.CONTACT_NAMES, joined by +) that the object alone
+    makes fire now: where on the hand it is touched."""
+    rows = [r for r in world.client.getContactPoints(bodyA=world.robot, bodyB=world.object)
+            if r[C_DISTANCE] <= CONTACT_TOLERANCE]
+    fired = world.contact_sensors_11({r[C_LINK_A] for r in rows},
+                                     [(r[C_LINK_A], r[C_POS_A]) for r in rows])
+    return "+".join(name for name, on in zip(CONTACT_NAMES[11], fired) if on)
+
+
 def replay(name: str, measured: list) -> list:
     """A row for each of `name`'s trials in regions.csv's rows `measured`: how it ended."""
     genome, saved = runs.load_genome(ROOT / name)
@@ -79,6 +91,8 @@ def replay(name: str, measured: list) -> list:
             seen["rose"] = max(seen["rose"], y - rest)
             if world.touches()[1]:
                 seen["last_touch"] = step
+                if "first_contact" not in seen:
+                    seen["first_contact"] = meeting(world)
             if step == setup.remove_at - 1:
                 seen.update(moved=math.hypot(x - trial.x, z - trial.z))
         out = grasp.run_trial(world, grasp.controller_for(setup, genome), trial, setup.steps,
@@ -93,6 +107,7 @@ def replay(name: str, measured: list) -> list:
                          band=band_names()[int(np.searchsorted(EDGES, d, side="right"))],
                          beyond=int(trial.x > nearest_x(path, trial.x, trial.z)),
                          first_touch=out.first_touch, last_touch=seen["last_touch"],
+                         first_contact=seen.get("first_contact", ""),
                          touched_when_the_plane_went=int(seen["last_touch"] == setup.remove_at - 1),
                          rose=round(seen["rose"], 3), moved=round(seen["moved"], 3),
                          ending=end))
@@ -118,6 +133,13 @@ def summary(name: str, rows: list) -> list:
     lines.append("    held by distance, beyond the path / on the arm's side: " + ", ".join(
         f"{band} {sum(held(band, 1))}/{len(held(band, 1))}, {sum(held(band, 0))}/"
         f"{len(held(band, 0))}" for band in band_names()[:-1]))
+    met = {}                            # where the touched cubes of the strip were first met
+    for r in inside:
+        if r["ending"] != "not touched":
+            met.setdefault(r["first_contact"], []).append(r["ending"] == "held")
+    lines.append("    held by where a finger first met it: " + ", ".join(
+        f"{where} {sum(held)}/{len(held)}" for where, held in
+        sorted(met.items(), key=lambda kv: (-len(kv[1]), kv[0]))))
     for e in ("not grasped", "held"):
         mine = [r for r in inside if r["ending"] == e]
         if not mine:
