@@ -251,6 +251,14 @@ REACHED = (10, 50)   # % of the test trials: a replication that grasps, and one 
                      # (the science issue's goal: 9 of 10 §4.1 replications at 50% or more)
 
 
+def held_in(grasps) -> str:
+    """' (in n of N generations, up to k trials)': how often a replication's best grasped in
+    training, from stats.csv's best_grasps; nothing if it never did."""
+    n = sum(k > 0 for k in grasps)
+    return (f" (in {n} of {len(grasps)} generations, up to {max(grasps)} "
+            f"trial{'s' * (max(grasps) != 1)})" if n else "")
+
+
 def summary(out_dir: Path, exp: str) -> str:
     """The figures the paper reports (§4: the best replication's best, and the best of the
     mean over replications), for the README's table, one line per replication."""
@@ -267,7 +275,7 @@ def summary(out_dir: Path, exp: str) -> str:
                      f"{len(last)} {min(last):.0f}-{max(last):.0f}% (mean {np.mean(last):.1f}%), "
                      f"mean over all {np.mean(success):.1f}%; "
                      + first(gens, [k > 0 for k in grasps], "first grasp in training",
-                             f"no grasp in training{yet}") + ", "
+                             f"no grasp in training{yet}") + held_in(grasps) + ", "
                      + first(gens, [x >= REACHED[0] for x in success],
                              f"first >= {REACHED[0]}% of the test trials",
                              f"{not_yet} {REACHED[0]}% of the test trials{yet}"))

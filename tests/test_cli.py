@@ -373,7 +373,8 @@ def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furt
     assert [line.split(":")[0] for line in lines[:3]] == ["seed-1", "seed-2", "seed-10"]
     assert lines[0] == ("seed-1: 4 generations in 4 min, best 40% (generation 2), "
                         "last 4 0-40% (mean 17.5%), mean over all 17.5%; first grasp in training "
-                        "at generation 2, first >= 10% of the test trials at generation 1")
+                        "at generation 2 (in 1 of 4 generations, up to 1 trial), first >= 10% of "
+                        "the test trials at generation 1")
     assert lines[3] == "replications whose best reached 10%: 3 of 3, 50%: 1 of 3"
     assert lines[-2] == ("mean of all 3 replications over their first 2 generations: up to "
                          "30.0% (generation 0), 30.0% at the last")
