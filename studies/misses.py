@@ -34,10 +34,10 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import runs  # noqa: E402
+from figures import CONTACT_NAMES  # noqa: E402
 from studies import no_arguments, read_counts, write_csv  # noqa: E402
 from studies.regions import COLUMNS, CSV as REGIONS  # noqa: E402
 from studies.sweep import EDGES, band_names, distance, label, sweep  # noqa: E402
-from figures import CONTACT_NAMES  # noqa: E402
 from world import C_DISTANCE, C_LINK_A, C_POS_A, CONTACT_TOLERANCE, world_for  # noqa: E402
 
 OUT = ROOT / "results" / "studies" / "misses.csv"
@@ -78,11 +78,13 @@ def replay(name: str, measured: list) -> list:
     genome, saved = runs.load_genome(ROOT / name)
     setup = grasp.setup_from_dict(saved)
     path, world = sweep(setup, genome), world_for(setup.physics)
+    last_on_plane = setup.remove_at - 1         # the last step before the plane goes
     rows = []
     for r in measured:
-        trial = grasp.test_trials(setup.exp, setup.test_trials, int(r["test_seed"]))[int(r["trial"])]
+        trials = grasp.test_trials(setup.exp, setup.test_trials, int(r["test_seed"]))
+        trial = trials[int(r["trial"])]
         rest = trial.half_height()              # the cube's centre on the plane, m
-        seen = dict(rose=0.0, last_touch=-1)  # the cube while the plane is there
+        seen = dict(rose=0.0, last_touch=-1)    # the cube while the plane is there
 
         def look(step, world, inputs, outputs):
             if step >= setup.remove_at:
@@ -93,7 +95,7 @@ def replay(name: str, measured: list) -> list:
                 seen["last_touch"] = step
                 if "first_contact" not in seen:
                     seen["first_contact"] = meeting(world)
-            if step == setup.remove_at - 1:
+            if step == last_on_plane:
                 seen.update(moved=math.hypot(x - trial.x, z - trial.z))
         out = grasp.run_trial(world, grasp.controller_for(setup, genome), trial, setup.steps,
                               setup.remove_at, setup.experiment.sensors, on_step=look)
@@ -108,7 +110,7 @@ def replay(name: str, measured: list) -> list:
                          beyond=int(trial.x > nearest_x(path, trial.x, trial.z)),
                          first_touch=out.first_touch, last_touch=seen["last_touch"],
                          first_contact=seen.get("first_contact", ""),
-                         touched_when_the_plane_went=int(seen["last_touch"] == setup.remove_at - 1),
+                         touched_when_the_plane_went=int(seen["last_touch"] == last_on_plane),
                          rose=round(seen["rose"], 3), moved=round(seen["moved"], 3),
                          ending=end))
     return rows
@@ -122,17 +124,18 @@ def tally(rows) -> str:
 
 def summary(name: str, rows: list) -> list:
     """Lines saying how `name`'s trials ended inside its strip (by side of the path) and
-    beyond it, and what the cubes touched but not grasped were doing when the plane went."""
+    beyond it; the strip's cubes held by distance and side, and by where a finger first met
+    them; and what the strip's cubes not grasped and held did while the plane was there."""
     inside = [r for r in rows if r["band"] != OUTSIDE]
     lines = [f"{label(name)}: within {STRIP:.1f} m of its path, {tally(inside)}",
              f"    of these beyond the path, {tally([r for r in inside if r['beyond']])}",
              f"    on the arm's side, {tally([r for r in inside if not r['beyond']])}",
              f"    {OUTSIDE} from it, {tally([r for r in rows if r['band'] == OUTSIDE])}"]
-    held = lambda band, beyond: [r["ending"] == "held" for r in inside
-                                 if r["band"] == band and r["beyond"] == beyond]
+    held_at = lambda band, beyond: [r["ending"] == "held" for r in inside
+                                    if r["band"] == band and r["beyond"] == beyond]
     lines.append("    held by distance, beyond the path / on the arm's side: " + ", ".join(
-        f"{band} {sum(held(band, 1))}/{len(held(band, 1))}, {sum(held(band, 0))}/"
-        f"{len(held(band, 0))}" for band in band_names()[:-1]))
+        f"{band} {sum(held_at(band, 1))}/{len(held_at(band, 1))}, {sum(held_at(band, 0))}/"
+        f"{len(held_at(band, 0))}" for band in band_names()[:-1]))
     met = {}                            # where the touched cubes of the strip were first met
     for r in inside:
         if r["ending"] != "not touched":
