@@ -116,7 +116,8 @@ def replay(path, exp: str | None, n_trials: int | None, gui: bool, log=runs.say,
         axes = (band_counts(places, "x", X_BANDS), band_counts(places, "z", Z_BANDS))
         log("grasped by the cube's place: " + "; ".join(
             ", ".join(f"{name} {got}/{total}" for name, (got, total) in axis.items())
-            for axis in axes))
+            for axis in axes) + ("; a cube --shift moved out of the area counts in the edge "
+                                 "band it went past" if shift else ""))
     return rate
 
 

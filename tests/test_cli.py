@@ -94,7 +94,8 @@ def test_replay_plot_snapshots_trajectory(run_dir):
     assert (run_dir / "gen-0001.trajectory.png").stat().st_size > 1000
     cubes = cli("--replay", ROOT / "results" / "best-4.3.npz", "--test-trials", "5",
                 "--shift", "0.3", "0")
-    axes = re.search(r"grasped by the cube's place: (.*)", cubes.stdout).group(1).split("; ")
+    *axes, note = re.search(r"grasped by the cube's place: (.*)", cubes.stdout).group(1).split("; ")
+    assert note == "a cube --shift moved out of the area counts in the edge band it went past"
     places = [[tuple(map(int, band.rsplit(" ", 1)[1].split("/"))) for band in axis.split(", ")]
               for axis in axes]
     assert [band.split(" (")[0] for band in axes[0].split(", ")] == ["x near", "x middle", "x far"]
