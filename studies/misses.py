@@ -18,8 +18,10 @@ it while the plane was there: the first and last steps a finger touched it, wher
 hand it was first met (the §4.3 contact sensors it made fire then), whether a finger touched
 it at the last step, how high its centre rose above its resting height and how far across
 the plane it had been moved when the plane went. Writes results/studies/misses.csv,
-a row a trial, and prints each genome's endings inside its strip, by side, and beyond it.
-Run from the repository root after regions.py (about half a minute a genome on one core):
+a row a trial, and prints each genome's endings inside its strip, by side, and beyond it;
+last, for comparison, where the shipped §4.1 controller first meets its 100 test objects,
+which always lie in one place. Run from the repository root after regions.py (about half a
+minute a genome on one core):
 
     python studies/misses.py
 """
@@ -41,6 +43,7 @@ from studies.sweep import EDGES, band_names, distance, label, sweep  # noqa: E40
 from world import C_DISTANCE, C_LINK_A, C_POS_A, CONTACT_TOLERANCE, world_for  # noqa: E402
 
 OUT = ROOT / "results" / "studies" / "misses.csv"
+SHIPPED_41 = "results/best-4.1.npz"
 ENDINGS = ("not touched", "not grasped", "not held", "held")
 STRIP = EDGES[-1]               # m: sweep.py's last band, the strip's half width
 OUTSIDE = band_names()[-1]      # that band's name, ">= 0.3 m"
@@ -160,6 +163,26 @@ def summary(name: str, rows: list) -> list:
     return lines
 
 
+def first_met_41() -> str:
+    """For comparison, the shipped §4.1 controller on its 100 test trials, its object always in
+    one place: held by where a finger first met the object (the same contact sensors)."""
+    genome, saved = runs.load_genome(ROOT / SHIPPED_41)
+    setup = grasp.setup_from_dict(saved)
+    world, met = world_for(setup.physics), {}
+    for trial in grasp.test_trials(setup.exp, setup.test_trials):
+        seen = {}
+
+        def look(step, world, inputs, outputs):
+            if "where" not in seen and step < setup.remove_at and world.touches()[1]:
+                seen["where"] = meeting(world)
+        out = grasp.run_trial(world, grasp.controller_for(setup, genome), trial, setup.steps,
+                              setup.remove_at, setup.experiment.sensors, on_step=look)
+        met.setdefault(seen.get("where", "not touched"), []).append(out.gp(setup.gp))
+    return f"{SHIPPED_41}, held by where a finger first met the object: " + ", ".join(
+        f"{where} {sum(held)}/{len(held)}" for where, held in
+        sorted(met.items(), key=lambda kv: (-len(kv[1]), kv[0])))
+
+
 def main():
     no_arguments(__doc__)
     measured = read_counts(REGIONS, COLUMNS, ["test_seed", "trial", "held"],
@@ -174,6 +197,7 @@ def main():
         raise SystemExit(str(e)) from None
     write_csv(OUT, rows)
     print(f"wrote {OUT.relative_to(ROOT)}")
+    print(first_met_41())
 
 
 if __name__ == "__main__":

@@ -322,6 +322,21 @@ def test_misses_replays_a_cube_as_regions_recorded_it_and_refuses_one_it_does_no
         misses.replay(name, [{**recorded[1], "held": "0"}])
 
 
+def test_misses_compares_with_where_the_shipped_41_controller_first_meets_its_objects(
+        monkeypatch):
+    from studies import misses
+    drawn = grasp.test_trials
+    monkeypatch.setattr(misses.grasp, "test_trials", lambda exp, n, *a: drawn(exp, n, *a)[:3])
+    line = misses.first_met_41()
+    assert line.startswith("results/best-4.1.npz, held by where a finger first met the object: ")
+    counts = [where.rsplit(" ", 1)[1].split("/") for where in line.split(": ", 1)[1].split(", ")]
+    assert sum(int(n) for _, n in counts) == 3
+    genome, saved = runs.load_genome(misses.ROOT / misses.SHIPPED_41)
+    setup = grasp.setup_from_dict(saved)         # the same three trials, held as the test counts
+    assert sum(int(held) for held, _ in counts) == sum(grasp.test_one(k, genome, setup)
+                                                       for k in range(3))
+
+
 def test_misses_refuses_a_damaged_regions_table_before_any_work(tmp_path, monkeypatch):
     from studies import misses, regions
     table = tmp_path / "regions.csv"
