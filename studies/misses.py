@@ -121,7 +121,7 @@ def replay(name: str, measured: list) -> list:
 
 def tally(rows) -> str:
     """'n cubes: not touched a, not grasped b, not held c, held d' of `rows`."""
-    return f"{len(rows)} cubes: " + ", ".join(
+    return f"{len(rows)} cube{'s' * (len(rows) != 1)}: " + ", ".join(
         f"{e} {sum(r['ending'] == e for r in rows)}" for e in ENDINGS)
 
 

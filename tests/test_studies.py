@@ -299,7 +299,7 @@ def test_misses_summary_counts_the_strip_by_side_and_the_cubes_rise():
     assert lines[0] == ("seed 2, gen 53: within 0.3 m of its path, 3 cubes: not touched 0, "
                         "not grasped 2, not held 0, held 1")
     assert lines[1].endswith("2 cubes: not touched 0, not grasped 1, not held 0, held 1")
-    assert lines[3].endswith("1 cubes: not touched 1, not grasped 0, not held 0, held 0")
+    assert lines[3].endswith("1 cube: not touched 1, not grasped 0, not held 0, held 0")
     assert lines[4].endswith("0.0-0.1 m 1/2, 0/1, 0.1-0.2 m 0/0, 0/0, 0.2-0.3 m 0/0, 0/0")
     assert lines[5].endswith("first met it: tip finger 2 1/3")
     assert "rose 0.06 m, moved 0.60 m; touched when the plane went: 0" in lines[6]
@@ -307,7 +307,7 @@ def test_misses_summary_counts_the_strip_by_side_and_the_cubes_rise():
     assert "touched from step 100 to 699" in lines[8]
 
 
-def test_misses_replays_a_cube_as_regions_recorded_it_and_refuses_one_it_does_not(monkeypatch):
+def test_misses_replays_a_cube_as_regions_recorded_it_and_refuses_one_it_does_not():
     from studies import misses
     name = "results/4.3/seed-2/genomes/gen-0053.npz"
     recorded = [r for r in read_counts(misses.REGIONS, misses.COLUMNS, ["held"], "regions")
