@@ -39,7 +39,7 @@ import runs  # noqa: E402
 from figures import CONTACT_NAMES  # noqa: E402
 from studies import no_arguments, read_counts, write_csv  # noqa: E402
 from studies.regions import COLUMNS, CSV as REGIONS  # noqa: E402
-from studies.sweep import EDGES, band_names, distance, label, sweep  # noqa: E402
+from studies.sweep import EDGES, band_names, distance, label, nearest, sweep  # noqa: E402
 from world import C_DISTANCE, C_LINK_A, C_POS_A, CONTACT_TOLERANCE, world_for  # noqa: E402
 
 OUT = ROOT / "results" / "studies" / "misses.csv"
@@ -59,11 +59,6 @@ def ending(out: grasp.Outcome, remove_at: int) -> str:
     if not out.grasped:
         return "not grasped"
     return "held" if out.held else "not held"
-
-
-def nearest_x(path, x: float, z: float) -> float:
-    """The x of the point of `path` (rows of x, z) nearest (x, z)."""
-    return float(path[((path[:, 0] - x) ** 2 + (path[:, 1] - z) ** 2).argmin(), 0])
 
 
 def meeting(world) -> str:
@@ -110,7 +105,7 @@ def replay(name: str, measured: list) -> list:
         rows.append(dict(genome=name, test_seed=r["test_seed"], trial=r["trial"],
                          x=round(trial.x, 4), z=round(trial.z, 4),
                          band=band_names()[int(np.searchsorted(EDGES, d, side="right"))],
-                         beyond=int(trial.x > nearest_x(path, trial.x, trial.z)),
+                         beyond=int(trial.x > nearest(path, trial.x, trial.z)[0]),
                          first_touch=out.first_touch, last_touch=seen["last_touch"],
                          first_contact=seen.get("first_contact", ""),
                          touched_when_the_plane_went=int(seen["last_touch"] == last_on_plane),

@@ -52,9 +52,14 @@ def sweep(setup, genome) -> np.ndarray:
     return np.array(out.path)[:setup.remove_at][:, [0, 2]]
 
 
+def nearest(path: np.ndarray, x: float, z: float) -> np.ndarray:
+    """The point of `path`, an array of (x, z) rows, nearest (x, z)."""
+    return path[int(np.argmin(np.hypot(path[:, 0] - x, path[:, 1] - z)))]
+
+
 def distance(path: np.ndarray, x: float, z: float) -> float:
-    """From (x, z) to the nearest point of `path`, an array of (x, z) rows, m."""
-    return float(np.min(np.hypot(path[:, 0] - x, path[:, 1] - z)))
+    """From (x, z) to the nearest point of `path`, m."""
+    return float(np.hypot(*(nearest(path, x, z) - (x, z))))
 
 
 def band_names() -> list:

@@ -283,7 +283,7 @@ def test_misses_sorts_each_trial_by_how_it_ended():
     assert end(first_touch=10, grasped=1, held=False) == "not held"
     assert end(first_touch=10, grasped=1, held=True) == "held"
     path = np.array([(0.8, -0.5), (0.8, 0.0), (1.0, 0.5)])
-    assert misses.nearest_x(path, 0.9, 0.1) == 0.8 and misses.nearest_x(path, 1.2, 0.6) == 1.0
+    assert misses.nearest(path, 0.9, 0.1)[0] == 0.8 and misses.nearest(path, 1.2, 0.6)[0] == 1.0
 
 
 def test_misses_summary_counts_the_strip_by_side_and_the_cubes_rise():
