@@ -1,4 +1,4 @@
-"""What do the replications that never grasp do at the end? (RESULTS.md, §4.1 and §4.2)
+"""What do the replications that never grasp do at the end? (RESULTS.md, §4.1-§4.3)
 
 For the last generation's best of each finished replication under results/<EXP>/ that holds
 none of its test trials at the end, replayed on every fifth of the experiment's test trials
@@ -6,12 +6,14 @@ in the world it was evolved in: how many touch onsets it makes (what NC pays it,
 many of the three finger segments ever touch the object, how high the object's centre gets
 while a finger touches it before the plane goes, and how many trials §3.2's end test would
 count as a grasp. Resting on the plane, the centre is at y = 0.075-0.15 m for §4.1 (half a
-cube's side of 15-20 cm, or a sphere's radius of 10-15 cm) and 0.075-0.25 m for §4.2's 15 x
-15 x 50 cm bar (lying flat or standing on end). Writes results/studies/failing_41.csv (or
-_42) and prints a line a seed. Run from the repository root (under a minute on one core):
+cube's side of 15-20 cm, or a sphere's radius of 10-15 cm), 0.075-0.25 m for §4.2's 15 x
+15 x 50 cm bar (lying flat or standing on end) and 0.10 m for §4.3's 20 cm cube. Writes
+results/studies/failing_41.csv (or _42, _43) and prints a line a seed. Run from the
+repository root (under a minute on one core):
 
     python studies/failing.py 4.1
     python studies/failing.py 4.2
+    python studies/failing.py 4.3
 """
 import statistics
 import sys
@@ -25,7 +27,7 @@ import runs  # noqa: E402
 from world import world_for  # noqa: E402
 from studies import write_csv  # noqa: E402
 
-EXPERIMENTS = ("4.1", "4.2")    # §4.3's 11 sensors and moving cube would need their own columns
+EXPERIMENTS = tuple(grasp.EXPERIMENTS)
 
 
 def failing(exp: str) -> list:
@@ -51,7 +53,8 @@ def replay(exp: str, seed: int, last: int) -> list:
                 y = world.client.getBasePositionAndOrientation(world.object)[0][1]
                 highest = max(highest, y)
         net.reset()
-        out = grasp.run_trial(world, net, trial, setup.steps, setup.remove_at, on_step=watch)
+        out = grasp.run_trial(world, net, trial, setup.steps, setup.remove_at,
+                              setup.experiment.sensors, on_step=watch)
         rows.append(dict(seed=seed, test_trial=5 * k, shape=trial.shape, onsets=out.onsets,
                          segments=out.segments, first_touch_step=out.first_touch,
                          highest_touched_y=round(highest, 3), end_height=round(out.height, 3),
