@@ -260,6 +260,25 @@ def held_in(grasps) -> str:
             f"trial{'s' * (max(grasps) != 1)})" if n else "")
 
 
+def kept(curves) -> str:
+    """How often a generation's grasp in training is kept by the next generation's best, and
+    how many trials the bests that lost it had grasped (stats.csv's best_grasps): the
+    tapping trap's signature (RESULTS.md, Summary)."""
+    pairs = [(a, b) for c in curves for a, b in zip(c.grasps, c.grasps[1:]) if a > 0]
+    if not pairs:
+        return "no generation's best grasped in training and had a next generation"
+    lost = [a for a, b in pairs if b == 0]
+    k = len(pairs) - len(lost)
+    text = (f"after a generation whose best grasped in training, the next one's did too "
+            f"{k} time{'s' * (k != 1)} in {len(pairs)}")
+    if not lost:
+        return text + "; none was lost"
+    span = f"{min(lost)}" if min(lost) == max(lost) else f"{min(lost)}-{max(lost)}"
+    who = ("the 1 loss followed a best" if len(lost) == 1
+           else f"the {len(lost)} losses followed bests")
+    return text + f"; {who} that grasped {span} trial{'s' * (max(lost) != 1)}"
+
+
 def summary(out_dir: Path, exp: str) -> str:
     """The figures the paper reports (§4: the best replication's best, and the best of the
     mean over replications), for the README's table, one line per replication."""
@@ -283,6 +302,7 @@ def summary(out_dir: Path, exp: str) -> str:
     reached = [sum(max(c.success) >= level for c in curves) for level in REACHED]
     lines.append("replications whose best reached " + ", ".join(
         f"{level:g}%: {k} of {len(curves)}" for level, k in zip(REACHED, reached)))
+    lines.append(kept(curves))
     for k, (n, mean) in enumerate(means(curves)):
         lines.append(f"mean of {how_many(n, every=k == 0)} over "
                      f"{'their' if n != 1 else 'its'} first {len(mean)} generations: up to "

@@ -377,6 +377,8 @@ def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furt
                         "at generation 2 (in 1 of 4 generations, up to 1 trial), first >= 10% of "
                         "the test trials at generation 1")
     assert lines[3] == "replications whose best reached 10%: 3 of 3, 50%: 1 of 3"
+    assert lines[4] == ("after a generation whose best grasped in training, the next one's "
+                        "did too 1 time in 3; the 2 losses followed bests that grasped 1 trial")
     assert lines[-2] == ("mean of all 3 replications over their first 2 generations: up to "
                          "30.0% (generation 0), 30.0% at the last")
     assert lines[-1] == ("mean of the 2 replications over their first 4 generations: up to "
@@ -386,11 +388,27 @@ def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furt
     assert figures.summary(tmp_path, "4.1").splitlines()[-1] == (
         "mean of both replications over their first 4 generations: up to 30.0% "
         "(generation 2), 20.0% at the last")
-    assert len(figures.summary(tmp_path, "4.1").splitlines()) == 4
+    assert len(figures.summary(tmp_path, "4.1").splitlines()) == 5
     write(3, [0, 0, 0, 0, 80, 90])       # one ran further: its line is its own, no mean of 1
     lines = figures.summary(tmp_path, "4.1").splitlines()
-    assert len(lines) == 5 and lines[-1].startswith("mean of all 3 replications over their "
+    assert len(lines) == 6 and lines[-1].startswith("mean of all 3 replications over their "
                                                     "first 4 generations")
+
+
+@pytest.mark.parametrize("grasps, said", [
+    ([[0, 0], [0]], "no generation's best grasped in training and had a next generation"),
+    ([[0, 2, 3, 5]], "after a generation whose best grasped in training, the next one's did "
+                     "too 2 times in 2; none was lost"),
+    ([[4, 0, 1, 1], [2, 0]], "after a generation whose best grasped in training, the next "
+                             "one's did too 1 time in 3; the 2 losses followed bests that "
+                             "grasped 2-4 trials"),
+    ([[3, 0]], "after a generation whose best grasped in training, the next one's did too 0 "
+               "times in 1; the 1 loss followed a best that grasped 3 trials")])
+def test_the_summary_says_how_often_a_grasp_is_kept(grasps, said):
+    """The tapping trap's signature (RESULTS.md, Summary): a grasp is lost only while rare."""
+    curves = [figures.Replication(f"seed-{k}", list(range(len(g))), [0.0] * len(g), 60.0,
+                                  len(g), g) for k, g in enumerate(grasps, 1)]
+    assert figures.kept(curves) == said
 
 
 def test_an_unfinished_replication_says_how_far_it_got(tmp_path):
