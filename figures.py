@@ -266,7 +266,7 @@ def kept(curves) -> str:
     tapping trap's signature (RESULTS.md, Summary)."""
     pairs = [(a, b) for c in curves for a, b in zip(c.grasps, c.grasps[1:]) if a > 0]
     if not pairs:
-        return "no generation's best grasped in training and had a next generation"
+        return "no generation's best grasped in training before the last"
     lost = [a for a, b in pairs if b == 0]
     k = len(pairs) - len(lost)
     text = (f"after a generation whose best grasped in training, the next one's did too "

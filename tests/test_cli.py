@@ -396,7 +396,7 @@ def test_summary_reports_the_best_run_the_mean_of_all_and_of_those_that_ran_furt
 
 
 @pytest.mark.parametrize("grasps, said", [
-    ([[0, 0], [0]], "no generation's best grasped in training and had a next generation"),
+    ([[0, 0], [0]], "no generation's best grasped in training before the last"),
     ([[0, 2, 3, 5]], "after a generation whose best grasped in training, the next one's did "
                      "too 2 times in 2; none was lost"),
     ([[4, 0, 1, 1], [2, 0]], "after a generation whose best grasped in training, the next "

@@ -16,7 +16,7 @@ def test_it_replays_the_replications_that_end_holding_nothing():
 
 @pytest.mark.parametrize("exp, last", [("4.1", 49), ("4.3", 149)])   # 6 and 11 sensors
 def test_a_replay_gives_the_committed_rows(exp, last):
-    """A CSV written on another machine: the same numbers on any x86-64 CPU with AVX2 and
+    """The CSVs may come from another machine: the same numbers on any x86-64 CPU with AVX2 and
     FMA (RESULTS.md, "Same numbers on any machine, and where they are not")."""
     name = f"failing_{exp.replace('.', '')}.csv"
     with open(ROOT / "results" / "studies" / name, newline="") as f:
