@@ -27,8 +27,6 @@ import runs  # noqa: E402
 from world import world_for  # noqa: E402
 from studies import write_csv  # noqa: E402
 
-EXPERIMENTS = tuple(grasp.EXPERIMENTS)
-
 
 def failing(exp: str) -> list:
     """(seed, last generation) of each finished replication whose last best holds no test trial."""
@@ -63,9 +61,9 @@ def replay(exp: str, seed: int, last: int) -> list:
 
 
 def main(argv):
-    if len(argv) != 1 or argv[0] not in EXPERIMENTS:
+    if len(argv) != 1 or argv[0] not in grasp.EXPERIMENTS:
         sys.exit(f"usage: python studies/failing.py EXP, where EXP is one of "
-                 f"{', '.join(EXPERIMENTS)} (got {' '.join(argv) or 'nothing'})")
+                 f"{', '.join(grasp.EXPERIMENTS)} (got {' '.join(argv) or 'nothing'})")
     exp = argv[0]
     try:
         found = failing(exp)
