@@ -11,7 +11,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def test_it_replays_the_replications_that_end_holding_nothing():
     assert failing.failing("4.1") == [(3, 49), (5, 49), (8, 49)]      # RESULTS.md, §4.1
-    assert failing.failing("4.3") == [(5, 149), (8, 149)]             # RESULTS.md, §4.3
+    assert failing.failing("4.3") == [(5, 149), (8, 149), (9, 149)]  # RESULTS.md, §4.3
 
 
 @pytest.mark.parametrize("exp, last", [("4.1", 49), ("4.3", 149)])   # 6 and 11 sensors
