@@ -21,8 +21,7 @@ ABOUT = {   # what each folder is, in a few words (RESULTS.md has the rest)
     "4.1": "§4.1 as reported, under today's defaults (README, RESULTS.md); its generations "
            "0-19 are the screening's baseline (a)",
     "4.2": "§4.2 as reported: its rerun under today's defaults, 10 replications (RESULTS.md)",
-    "4.3": "§4.3 as reported: its rerun under today's defaults, seeds 1-5 (RESULTS.md); "
-           "seeds 6-10 join its means once all five finish",
+    "4.3": "§4.3 as reported: its rerun under today's defaults, 10 replications (RESULTS.md)",
     "variants/solver-iterations-50/4.1": "§4.1 as reported until 2026-12-18 "
                                          "(50 solver iterations)",
     "variants/solver-iterations-50/4.2": "§4.2 as reported until 2026-12-19 "
