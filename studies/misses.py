@@ -1,7 +1,7 @@
 """How does a §4.3 controller miss the cubes beside its sweep? (RESULTS.md, §4.3)
 
 studies/sweep.py found that §4.3's bests hold cubes mostly within about 0.3 m of their one
-path without a cube (their strip; seed 10's reaches farther), and even there no more than
+path without a cube (their strip; seed 10's is wider), and even there no more than
 half of them. For each genome that studies/regions.py has measured, this script replays
 the same 200 cubes (the 100 test trials and 100 of --test-seed 12345) and says how each
 trial ended (§3.2: the plane goes at step 700 of 800; A7: a grasp counts if the cube is at
@@ -16,13 +16,15 @@ plane went):
 beside the cube's distance to the path (in sweep.py's bands), the side of the path it lies
 on (beyond: farther from the arm in x than the path's nearest point), and what happened to
 it while the plane was there: the first and last steps a finger touched it, where on the
-hand it was first met (the §4.3 contact sensors it made fire then), whether a finger touched
-it at the last step, how high its centre rose above its resting height and how far across
-the plane it had been moved when the plane went. Writes results/studies/misses.csv,
-a row a trial, and prints each genome's endings inside its strip, by side, and beyond it;
-last, for comparison, where the shipped §4.1 controller first meets its 100 test objects,
-which always lie in one place. Run from the repository root after regions.py (about half a
-minute a genome on one core):
+hand it was first met (the §4.3 contact sensors it made fire then, and the palm's distance
+across the plane to the cube's centre then: how far from the palm, whose path sweep.py
+measures, the fingers reach), whether a finger touched it at the last step, how high its
+centre rose above its resting height and how far across the plane it had been moved when the
+plane went. Writes results/studies/misses.csv, a row a trial, and prints each genome's
+endings inside its strip, by side, and beyond it, and how far its fingers reach; last, for
+comparison, where the shipped §4.1 controller first meets its 100 test objects, which always
+lie in one place. Run from the repository root after regions.py (about half a minute a
+genome on one core):
 
     python studies/misses.py
 """
@@ -41,7 +43,7 @@ from figures import CONTACT_NAMES  # noqa: E402
 from studies import no_arguments, read_counts, write_csv  # noqa: E402
 from studies.regions import COLUMNS, CSV as REGIONS  # noqa: E402
 from studies.sweep import EDGES, band_names, distance, label, nearest, sweep  # noqa: E402
-from world import C_DISTANCE, C_LINK_A, C_POS_A, CONTACT_TOLERANCE, world_for  # noqa: E402
+from world import C_DISTANCE, C_LINK_A, C_POS_A, CONTACT_TOLERANCE, PALM, world_for  # noqa: E402
 
 OUT = ROOT / "results" / "studies" / "misses.csv"
 SHIPPED_41 = "results/best-4.1.npz"
@@ -94,6 +96,8 @@ def replay(name: str, measured: list) -> list:
                 seen["last_touch"] = step
                 if "first_contact" not in seen:
                     seen["first_contact"] = meeting(world)
+                    palm = world.client.getLinkState(world.robot, PALM)[4]
+                    seen["palm_to_cube"] = math.hypot(palm[0] - x, palm[2] - z)
             if step == last_on_plane:
                 seen.update(moved=math.hypot(x - trial.x, z - trial.z))
         out = grasp.run_trial(world, grasp.controller_for(setup, genome), trial, setup.steps,
@@ -109,6 +113,7 @@ def replay(name: str, measured: list) -> list:
                          beyond=int(trial.x > nearest(path, trial.x, trial.z)[0]),
                          first_touch=out.first_touch, last_touch=seen["last_touch"],
                          first_contact=seen.get("first_contact", ""),
+                         palm_to_cube=round(seen.get("palm_to_cube", math.nan), 3),
                          touched_when_the_plane_went=int(seen["last_touch"] == last_on_plane),
                          rose=round(seen["rose"], 3), moved=round(seen["moved"], 3),
                          ending=end))
@@ -156,6 +161,11 @@ def summary(name: str, rows: list) -> list:
             rises = np.searchsorted(RISES, [r["rose"] for r in mine], side="right")
             lines.append(f"        rose < {RISES[0]} m: {sum(rises == 0)}, {RISES[0]}-"
                          f"{RISES[1]} m: {sum(rises == 1)}, >= {RISES[1]} m: {sum(rises == 2)}")
+    reach = {band: [r["palm_to_cube"] for r in rows
+                    if r["band"] == band and r["ending"] != "not touched"] for band in band_names()}
+    lines.append("    the palm's distance to the cube when a finger first met it, medians: " +
+                 ", ".join(f"{band} {statistics.median(d):.2f} m" for band, d in reach.items()
+                           if d))
     return lines
 
 

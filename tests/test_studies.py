@@ -290,21 +290,24 @@ def test_misses_summary_counts_the_strip_by_side_and_the_cubes_rise():
     from studies import misses
     row = dict(band="0.0-0.1 m", beyond=1, first_touch=100, last_touch=400,
                first_contact="tip finger 2", touched_when_the_plane_went=0, rose=0.02,
-               moved=0.5, ending="not grasped")
-    rows = [row, {**row, "beyond": 0, "rose": 0.1, "moved": 0.7},
+               moved=0.5, palm_to_cube=0.2, ending="not grasped")
+    rows = [row, {**row, "beyond": 0, "rose": 0.1, "moved": 0.7, "palm_to_cube": 0.3},
             {**row, "rose": 0.4, "last_touch": 699, "touched_when_the_plane_went": 1,
-             "ending": "held"},
-            {**row, "band": ">= 0.3 m", "first_touch": -1, "ending": "not touched"}]
+             "palm_to_cube": 0.1, "ending": "held"},
+            {**row, "band": ">= 0.3 m", "first_touch": -1, "palm_to_cube": float("nan"),
+             "ending": "not touched"},
+            {**row, "band": ">= 0.3 m", "palm_to_cube": 0.5}]
     lines = misses.summary("results/4.3/seed-2/genomes/gen-0053.npz", rows)
     assert lines[0] == ("seed 2, gen 53: within 0.3 m of its path, 3 cubes: not touched 0, "
                         "not grasped 2, not held 0, held 1")
     assert lines[1].endswith("2 cubes: not touched 0, not grasped 1, not held 0, held 1")
-    assert lines[3].endswith("1 cube: not touched 1, not grasped 0, not held 0, held 0")
+    assert lines[3].endswith("2 cubes: not touched 1, not grasped 1, not held 0, held 0")
     assert lines[4].endswith("0.0-0.1 m 1/2, 0/1, 0.1-0.2 m 0/0, 0/0, 0.2-0.3 m 0/0, 0/0")
     assert lines[5].endswith("first met it: tip finger 2 1/3")
     assert "rose 0.06 m, moved 0.60 m; touched when the plane went: 0" in lines[6]
     assert lines[7].split() == "rose < 0.05 m: 1, 0.05-0.15 m: 1, >= 0.15 m: 0".split()
     assert "touched from step 100 to 699" in lines[8]
+    assert lines[9].endswith("first met it, medians: 0.0-0.1 m 0.20 m, >= 0.3 m 0.50 m")
 
 
 def test_misses_replays_a_cube_as_regions_recorded_it_and_refuses_one_it_does_not():
@@ -317,6 +320,7 @@ def test_misses_replays_a_cube_as_regions_recorded_it_and_refuses_one_it_does_no
     assert [r["ending"] for r in rows][1] == "held" and rows[0]["ending"] != "held"
     assert rows[1]["touched_when_the_plane_went"] == 1 and rows[1]["rose"] >= 0.15
     assert set(rows[1]["first_contact"].split("+")) <= set(figures.CONTACT_NAMES[11])
+    assert 0.0 < rows[1]["palm_to_cube"] < 1.0      # the fingers reach a cube from the palm
     with pytest.raises(SystemExit, match="test seed 2004 trial 1: held 0 in regions.csv but "
                                          "'held' now; run python studies/regions.py"):
         misses.replay(name, [{**recorded[1], "held": "0"}])
