@@ -161,8 +161,9 @@ def summary(name: str, rows: list) -> list:
             rises = np.searchsorted(RISES, [r["rose"] for r in mine], side="right")
             lines.append(f"        rose < {RISES[0]} m: {sum(rises == 0)}, {RISES[0]}-"
                          f"{RISES[1]} m: {sum(rises == 1)}, >= {RISES[1]} m: {sum(rises == 2)}")
-    reach = {band: [r["palm_to_cube"] for r in rows
-                    if r["band"] == band and r["ending"] != "not touched"] for band in band_names()}
+    touched = [r for r in rows if r["ending"] != "not touched"]
+    reach = {band: [r["palm_to_cube"] for r in touched if r["band"] == band]
+             for band in band_names()}
     lines.append("    the palm's distance to the cube when a finger first met it, medians: " +
                  ", ".join(f"{band} {statistics.median(d):.2f} m" for band, d in reach.items()
                            if d))
