@@ -16,12 +16,15 @@ sys.path.insert(0, str(ROOT))
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from studies import no_arguments  # noqa: E402
+from studies.screening import CANDIDATES  # noqa: E402
 
 ABOUT = {   # what each folder is, in a few words (RESULTS.md has the rest)
     "4.1": "§4.1 as reported, under today's defaults (README, RESULTS.md); its generations "
            "0-19 are the screening's baseline (a)",
     "4.2": "§4.2 as reported: its rerun under today's defaults, 10 replications (RESULTS.md)",
     "4.3": "§4.3 as reported: its rerun under today's defaults, 10 replications (RESULTS.md)",
+    "screening/gravity-0.5/4.1": "a pilot for a fifth candidate, A1's gravity at 0.5 m/s^2, "
+                                 "on the two seeds the baseline never grasped (RESULTS.md)",
     "variants/solver-iterations-50/4.1": "§4.1 as reported until 2026-12-18 "
                                          "(50 solver iterations)",
     "variants/solver-iterations-50/4.2": "§4.2 as reported until 2026-12-19 "
@@ -30,6 +33,7 @@ ABOUT = {   # what each folder is, in a few words (RESULTS.md has the rest)
                                          "(50 solver iterations)",
 }
 RERUNS = ("4.1", "4.2", "4.3")          # studies/reruns.sh's folders
+SCREENED = {folder for folder, _, _ in CANDIDATES.values()} - {"."}   # screening.py --run's
 
 
 def flags(config: dict) -> list:
@@ -64,11 +68,15 @@ def line(out_dir: Path, exp_dir: Path) -> str:
     configs = [json.loads((s / "config.json").read_text()) for s in seeds]
     done = [len(runs.read_stats(s / "stats.csv")) for s in seeds]
     planned = [c["generations"] for c in configs]
-    first = min(c["seed"] for c in configs)
+    numbers = sorted(c["seed"] for c in configs)
     name = exp_dir.relative_to(ROOT / "results")
     command = (f"python grasp.py --exp {exp_dir.name} {' '.join(flags(configs[0]))} "
-               f"--seed {first} --replications {len(seeds)} --out {out_dir.relative_to(ROOT)}")
-    if str(name).startswith("screening/"):   # seed by seed, every candidate in turn
+               f"--seed {numbers[0]} --replications {len(seeds)} --out {out_dir.relative_to(ROOT)}")
+    if numbers != list(range(numbers[0], numbers[0] + len(numbers))):   # seeds 3 and 5, say
+        command = (f"python grasp.py --exp {exp_dir.name} {' '.join(flags(configs[0]))} "
+                   f"--replications 1 --out {out_dir.relative_to(ROOT)} --seed S, for S in "
+                   + ", ".join(map(str, numbers)))
+    if str(out_dir.relative_to(ROOT / "results")) in SCREENED:   # seed by seed, in turn
         own = [f for f in flags(configs[0]) if not f.startswith("--generations")]
         command = f"python studies/screening.py --run (this candidate: {' '.join(own) or 'the defaults'})"
     if str(name) in RERUNS:                 # one after another, each resumed
