@@ -25,6 +25,8 @@ ABOUT = {   # what each folder is, in a few words (RESULTS.md has the rest)
     "4.3": "§4.3 as reported: its rerun under today's defaults, 10 replications (RESULTS.md)",
     "screening/gravity-0.5/4.1": "a pilot for a fifth candidate, A1's gravity at 0.5 m/s^2, "
                                  "on the two seeds the baseline never grasped (RESULTS.md)",
+    "screening/nc-steps/4.1": "a pilot: (c)'s NC per step on the baseline's shared draw, on the "
+                              "seeds 3 and 5 (RESULTS.md)",
     "variants/solver-iterations-50/4.1": "§4.1 as reported until 2026-12-18 "
                                          "(50 solver iterations)",
     "variants/solver-iterations-50/4.2": "§4.2 as reported until 2026-12-19 "
