@@ -23,9 +23,9 @@ ABOUT = {   # what each folder is, in a few words (RESULTS.md has the rest)
            "0-19 are the screening's baseline (a)",
     "4.2": "§4.2 as reported: its rerun under today's defaults, 10 replications (RESULTS.md)",
     "4.3": "§4.3 as reported: its rerun under today's defaults, 10 replications (RESULTS.md)",
-    "screening/gravity-0.5/4.1": "a pilot for a fifth candidate, A1's gravity at 0.5 m/s^2, "
+    "screening/gravity-0.5/4.1": "a pilot for one more candidate, A1's gravity at 0.5 m/s^2, "
                                  "on the two seeds the baseline never grasped (RESULTS.md)",
-    "screening/nc-steps/4.1": "a pilot: (c)'s NC per step on the baseline's shared draw, on the "
+    "screening/nc-steps/4.1": "a pilot: (c)'s NC per step on the baseline's shared draw, on "
                               "seeds 3 and 5 (RESULTS.md)",
     "variants/solver-iterations-50/4.1": "§4.1 as reported until 2026-12-18 "
                                          "(50 solver iterations)",
@@ -72,12 +72,12 @@ def line(out_dir: Path, exp_dir: Path) -> str:
     planned = [c["generations"] for c in configs]
     numbers = sorted(c["seed"] for c in configs)
     name = exp_dir.relative_to(ROOT / "results")
-    command = (f"python grasp.py --exp {exp_dir.name} {' '.join(flags(configs[0]))} "
-               f"--seed {numbers[0]} --replications {len(seeds)} --out {out_dir.relative_to(ROOT)}")
-    if numbers != list(range(numbers[0], numbers[0] + len(numbers))):   # seeds 3 and 5, say
-        command = (f"python grasp.py --exp {exp_dir.name} {' '.join(flags(configs[0]))} "
-                   f"--replications 1 --out {out_dir.relative_to(ROOT)} --seed S, for S in "
-                   + ", ".join(map(str, numbers)))
+    run = f"python grasp.py --exp {exp_dir.name} {' '.join(flags(configs[0]))}"
+    out = f"--out {out_dir.relative_to(ROOT)}"
+    if numbers == list(range(numbers[0], numbers[0] + len(numbers))):
+        command = f"{run} --seed {numbers[0]} --replications {len(seeds)} {out}"
+    else:                                   # seeds 3 and 5, say: one replication of each
+        command = f"{run} --replications 1 {out} --seed S, for S in {', '.join(map(str, numbers))}"
     if str(out_dir.relative_to(ROOT / "results")) in SCREENED:   # seed by seed, in turn
         own = [f for f in flags(configs[0]) if not f.startswith("--generations")]
         command = f"python studies/screening.py --run (this candidate: {' '.join(own) or 'the defaults'})"
