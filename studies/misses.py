@@ -1,12 +1,11 @@
 """How does a §4.3 controller miss the cubes beside its sweep? (RESULTS.md, §4.3)
 
 studies/sweep.py found that §4.3's bests hold cubes mostly within about 0.3 m of their one
-path without a cube (their strip; seed 10's is wider), and even there no more than
-half of them. For each genome that studies/regions.py has measured, this script replays
-the same 200 cubes (the 100 test trials and 100 of --test-seed 12345) and says how each
-trial ended (§3.2: the plane goes at step 700 of 800; A7: a grasp counts if the cube is at
-least GRASP_HEIGHT up and touched at the end, and was touched at every step after the
-plane went):
+path without a cube (their strip; seed 10's is wider), and even there no more than half of
+them. For each genome that studies/regions.py has measured, this script replays the same 200
+cubes (the 100 test trials and 100 of --test-seed 12345) and says how each trial ended
+(§3.2: the plane goes at step 700 of 800; A7: a grasp counts if the cube is at least
+GRASP_HEIGHT up and touched at the end, and was touched at every step after the plane went):
 
     not touched   no finger touched the cube before the plane went
     not grasped   touched, but at the end the cube is below GRASP_HEIGHT or not touched
