@@ -375,7 +375,7 @@ def ship(out_dir: Path, exp: str) -> Path:
     best = None
     for path in sorted((out_dir / exp).glob("seed-*/genomes/gen-*.npz")):
         try:
-            with np.load(path) as f:
+            with runs.open_npz(path) as f:
                 key = (float(f["test_success"]), int(f["generation"]))
         except Exception as e:
             raise UsageError(f"{path}: not a readable genome file ({e}). Nothing was shipped; "

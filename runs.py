@@ -20,6 +20,7 @@ import io
 import json
 import os
 import shutil
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -66,6 +67,14 @@ def write_atomic(path: Path, write):
     os.replace(tmp, path)
 
 
+def open_npz(path: Path):
+    """np.load of a .npz archive, refusing anything else with ValueError: given a file that
+    is not a zip, NumPy would try it as a pickle and suggest loading it unsafely."""
+    if not zipfile.is_zipfile(path):
+        raise ValueError("not a .npz archive: it does not start as a zip file")
+    return np.load(path, allow_pickle=False)
+
+
 def save_genome(path: Path, genome, setup, generation: int, fit: float, test: float):
     write_atomic(path, lambda f: np.savez(f, genome=np.asarray(genome, dtype=np.uint8),
                                           exp=setup.exp, generation=generation,
@@ -80,7 +89,7 @@ def load_genome(path) -> tuple:
         raise UsageError(f"{path}: no such genome file (expected a .npz written by a run, "
                          f"e.g. runs/4.1/seed-1/genomes/gen-0049.npz)")
     try:
-        with np.load(path) as f:
+        with open_npz(path) as f:
             genome = np.array(f["genome"], dtype=np.uint8)
             setup = json.loads(str(f["setup"]))
     except Exception as e:
@@ -201,7 +210,7 @@ def read_checkpoint(folder: Path, setup, note: bool = True):
                              f"checkpoint, or pass --fresh to start the run over.")
         return None
     try:
-        with np.load(path) as f:
+        with open_npz(path) as f:
             generation = int(f["generation"])
             population = np.array(f["population"], dtype=np.uint8)
             saved = json.loads(str(f["setup"]))
@@ -255,7 +264,7 @@ def against_genome(row: list, genomes: Path) -> str:
     if not path.exists():
         return ""
     try:
-        with np.load(path) as f:
+        with open_npz(path) as f:
             fit, test = float(f["fitness"]), float(f["test_success"])
     except Exception:
         return ""

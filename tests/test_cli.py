@@ -173,7 +173,9 @@ def test_bad_genome_files_are_refused(run_dir, tmp_path):
     assert "1144 bits, experiment 4.1 needs 1152" in proc.stderr
     junk = tmp_path / "junk.npz"
     junk.write_text("hello")
-    assert "not a readable genome file" in cli("--replay", junk, ok=False).stderr
+    message = cli("--replay", junk, ok=False).stderr
+    assert "not a readable genome file (not a .npz archive" in message
+    assert "pickle" not in message      # NumPy's own message would suggest loading it unsafely
     assert "no such genome file" in cli("--replay", tmp_path / "none.npz", ok=False).stderr
 
 
