@@ -27,6 +27,8 @@ ABOUT = {   # what each folder is, in a few words (RESULTS.md has the rest)
                                  "on the two seeds the baseline never grasped (RESULTS.md)",
     "screening/nc-steps/4.1": "a pilot: (c)'s NC per step on the baseline's shared draw, on "
                               "seeds 3 and 5 (RESULTS.md)",
+    "variants/generations-100/4.1": "§4.1's seeds 3 and 5, which grasp nothing in the paper's "
+                                    "50 generations, continued to 100 (RESULTS.md, §4.1)",
     "variants/solver-iterations-50/4.1": "§4.1 as reported until 2026-12-18 "
                                          "(50 solver iterations)",
     "variants/solver-iterations-50/4.2": "§4.2 as reported until 2026-12-19 "
