@@ -266,18 +266,26 @@ def main(argv=None) -> int:
     signal.signal(signal.SIGTERM, stop)
     if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:   # started in the background by a
         signal.signal(signal.SIGINT, signal.default_int_handler)   # shell: Ctrl-C ignored
+    running = False
     try:
         if check_flags(args) != "run":
             figures.main(args, world_overrides(args))
         elif args.exp is None:
             parser().error("say which experiment: --exp 4.1, 4.2 or 4.3 (or --replay FILE)")
         else:
+            running = True
             run_experiment(setups_from(args), args.out, args.workers, args.fresh, args.dask)
             if args.quick:
                 runs.say(quick_summary(setups_from(args), args.out))
     except UsageError as e:
         print(f"grasp.py: error: {e}", file=sys.stderr)
         return 2
+    except OSError as e:        # the disk, not the code: a file that could not be read or written
+        where = f"{e.filename}: " if e.filename else ""
+        kept = (" (the checkpoint of the last finished generation is kept: the same command "
+                "resumes it)" if running else "")
+        print(f"grasp.py: error: {where}{e.strerror or e}{kept}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("\ninterrupted: the checkpoint of the last finished generation is kept; run the "
               "same command again to resume", file=sys.stderr)

@@ -485,17 +485,27 @@ def runs_in(folder: Path, exp: str | None) -> tuple:
     (holding <exp>/seed-*), an experiment's folder (holding seed-*), or one seed-* folder."""
     folder = Path(folder)
     if not folder.is_dir():
-        raise UsageError(f"{folder}: no such folder (give a run's folder, e.g. runs/4.1)")
+        what = "a file, not a folder" if folder.exists() else "no such folder"
+        raise UsageError(f"{folder}: {what} (give a run's folder, e.g. runs/4.1)")
     if folder.name.startswith("seed-") and (folder / "stats.csv").exists():
-        return folder.parent, folder.name, json.loads((folder / "config.json").read_text())["exp"]
+        return folder.parent, folder.name, recorded_exp(folder)
     if any(folder.glob("seed-*/stats.csv")):
-        config = next(folder.glob("seed-*/config.json"))
-        return folder, None, json.loads(config.read_text())["exp"]
+        return folder, None, recorded_exp(next(folder.glob("seed-*/stats.csv")).parent)
     found = [e for e in grasp.EXPERIMENTS if any((folder / e).glob("seed-*/stats.csv"))]
     if exp in found or len(found) == 1:
         return folder / (exp if exp in found else found[0]), None, exp if exp in found else found[0]
     raise UsageError(f"{folder}: no seed-*/stats.csv in it, nor under "
                      f"{'/'.join(grasp.EXPERIMENTS)}/ (or several: add --exp)")
+
+
+def recorded_exp(folder: Path) -> str:
+    """The experiment a replication's config.json names; refused if it is missing or damaged."""
+    d = runs.read_config(folder)
+    if d is None or d.get("exp") not in grasp.EXPERIMENTS:
+        raise UsageError(f"{folder / 'config.json'}: {'missing' if d is None else 'names no experiment'}"
+                         f" (a run writes it with its stats.csv, \"exp\" one of "
+                         f"{', '.join(grasp.EXPERIMENTS)}); restore it from a copy or git checkout")
+    return d["exp"]
 
 
 def overlay(folders, exp: str | None, out_png: Path) -> Path:
@@ -553,21 +563,24 @@ def main(args, physics: dict):
         if args.plot_trial and args.trial_index is None:
             raise UsageError("--plot-trial draws one trial: add --trial-index K")
         png = args.out / f"{args.replay.stem}.trial-{args.trial_index}.png" if args.plot_trial else None
+        if png:
+            runs.prepare_folder(args.out)
         replay(args.replay, args.exp, args.test_trials, args.gui, test_seed=args.test_seed,
                only=args.trial_index, physics=physics, shift=args.shift,
                silence=None if args.silence == "none" else args.silence, plot_to=png)
     elif args.snapshots or args.trajectory:
         genome = args.snapshots or args.trajectory
-        args.out.mkdir(parents=True, exist_ok=True)
+        runs.prepare_folder(args.out)
         if args.snapshots:
             k = args.trial_index or 0
             print(f"wrote {snapshots(genome, args.out / f'{genome.stem}.trial-{k}.snapshots.png', k)}")
         else:
             print(f"wrote {trajectory(genome, args.out / f'{genome.stem}.trajectory.png')}")
     elif args.picture:
-        args.picture.parent.mkdir(parents=True, exist_ok=True)
+        runs.prepare_folder(args.picture.parent, flag="--picture")
         print(f"wrote {picture(args.picture)}")
     elif args.plot:                     # folders given: overlay them
+        runs.prepare_folder(args.out)
         print(f"wrote {overlay(args.plot, args.exp, args.out / 'overlay.png')}")
     elif args.exp is None:
         raise UsageError(f"--{'plot' if args.plot is not None else 'ship'} needs an experiment: "

@@ -335,7 +335,9 @@ def duration(seconds: float) -> str:
     return f"{m // 60}h{m % 60:02d}m" if m >= 60 else f"{m}m{int(seconds % 60):02d}s"
 
 
-def prepare_folder(folder: Path, fresh: bool):
+def prepare_folder(folder: Path, fresh: bool = False, flag: str = "--out"):
+    """Make `folder` (emptied first if `fresh`) and check that it takes a file; a folder that
+    cannot be is refused with `flag`, the option that chose it, named."""
     try:
         if fresh and folder.exists():
             shutil.rmtree(folder)
@@ -344,4 +346,6 @@ def prepare_folder(folder: Path, fresh: bool):
         probe.write_bytes(b"")
         probe.unlink()
     except OSError as e:
-        raise UsageError(f"cannot write to {folder} ({e.strerror}); choose a writable --out") from None
+        blocker = next((p for p in (folder, *folder.parents) if p.exists() and not p.is_dir()), None)
+        why = f"{blocker} is a file, not a folder" if blocker else e.strerror
+        raise UsageError(f"cannot write to {folder} ({why}); choose a writable {flag}") from None

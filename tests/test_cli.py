@@ -160,6 +160,21 @@ def test_a_damaged_checkpoint_is_refused_before_anything_is_touched(tmp_path):
     assert (folder / "checkpoint.npz").read_bytes() == b"PK\x03\x04 not really a zip"
 
 
+@pytest.mark.parametrize("config,said", [
+    (None, "config.json: missing"), ("{bad", "config.json is damaged"),
+    ('{"physics": {}, "exp": "9"}', "config.json: names no experiment")])
+def test_a_run_whose_config_is_missing_or_damaged_is_not_plotted(tmp_path, config, said):
+    folder = tmp_path / "seed-1"
+    folder.mkdir()
+    (folder / "stats.csv").write_text(",".join(runs.STATS_HEADER) + "\n0,1,1,0,0,1.0\n")
+    if config is not None:
+        (folder / "config.json").write_text(config)
+    for where in (folder, tmp_path):
+        proc = cli("--plot", where, "--out", tmp_path / "pictures", ok=False)
+        assert proc.returncode == 2 and said in proc.stderr and "Traceback" not in proc.stderr
+    assert not (tmp_path / "pictures" / "overlay.png").exists()
+
+
 def test_bad_genome_files_are_refused(run_dir, tmp_path):
     genome = run_dir / "4.1" / "seed-1" / "genomes" / "gen-0000.npz"
     proc = cli("--replay", genome, "--exp", "4.3", ok=False)
@@ -255,6 +270,41 @@ def test_an_unwritable_output_folder_is_refused(tmp_path):
     blocker.write_text("")
     proc = cli("--exp", "4.1", *TINY, "--out", blocker, ok=False)
     assert proc.returncode == 2 and "cannot write to" in proc.stderr
+
+
+@pytest.mark.parametrize("args", [
+    ["--snapshots", ROOT / "results" / "best-4.1.npz"],
+    ["--trajectory", ROOT / "results" / "best-4.1.npz"],
+    ["--replay", ROOT / "results" / "best-4.1.npz", "--test-trials", "1", "--trial-index", "0",
+     "--plot-trial"],
+    ["--plot", ROOT / "results" / "4.1"],
+])
+def test_a_picture_into_a_file_named_as_the_output_folder_is_refused(tmp_path, args):
+    blocker = tmp_path / "file"
+    blocker.write_text("kept")
+    proc = cli(*args, "--out", blocker / "pictures", ok=False)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert f"cannot write to {blocker / 'pictures'} ({blocker} is a file, not a folder); " \
+           "choose a writable --out" in proc.stderr
+    assert blocker.read_text() == "kept"
+    proc = cli("--picture", blocker / "figure-3.png", ok=False)
+    assert proc.returncode == 2 and "choose a writable --picture" in proc.stderr
+    proc = cli("--plot", blocker, ok=False)
+    assert proc.returncode == 2 and f"{blocker}: a file, not a folder" in proc.stderr
+
+
+def test_a_file_the_disk_refuses_is_named_without_a_traceback(monkeypatch, capsys):
+    def full(*args):
+        raise OSError(28, "No space left on device", "runs/4.1/seed-1/checkpoint.npz.tmp")
+    monkeypatch.setattr(command_line, "run_experiment", full)
+    assert command_line.main(["--exp", "4.1", "--quick"]) == 1
+    said = capsys.readouterr().err
+    assert said == ("grasp.py: error: runs/4.1/seed-1/checkpoint.npz.tmp: No space left on "
+                    "device (the checkpoint of the last finished generation is kept: the same "
+                    "command resumes it)\n")
+    monkeypatch.setattr(figures, "main", full)
+    assert command_line.main(["--replay", "results/best-4.1.npz"]) == 1
+    assert capsys.readouterr().err.endswith("No space left on device\n")
 
 
 def test_ctrl_c_keeps_a_checkpoint_that_resumes(tmp_path):
