@@ -502,9 +502,10 @@ def recorded_exp(folder: Path) -> str:
     """The experiment a replication's config.json names; refused if it is missing or damaged."""
     d = runs.read_config(folder)
     if d is None or d.get("exp") not in grasp.EXPERIMENTS:
-        raise UsageError(f"{folder / 'config.json'}: {'missing' if d is None else 'names no experiment'}"
-                         f" (a run writes it with its stats.csv, \"exp\" one of "
-                         f"{', '.join(grasp.EXPERIMENTS)}); restore it from a copy or git checkout")
+        what = "missing" if d is None else "names no experiment"
+        raise UsageError(f"{folder / 'config.json'}: {what} (a run writes it with its stats.csv, "
+                         f"\"exp\" one of {', '.join(grasp.EXPERIMENTS)}); restore it from a copy "
+                         f"or git checkout")
     return d["exp"]
 
 

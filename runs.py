@@ -346,6 +346,7 @@ def prepare_folder(folder: Path, fresh: bool = False, flag: str = "--out"):
         probe.write_bytes(b"")
         probe.unlink()
     except OSError as e:
-        blocker = next((p for p in (folder, *folder.parents) if p.exists() and not p.is_dir()), None)
+        files = [p for p in (folder, *folder.parents) if p.exists() and not p.is_dir()]
+        blocker = files[0] if files else None
         why = f"{blocker} is a file, not a folder" if blocker else e.strerror
         raise UsageError(f"cannot write to {folder} ({why}); choose a writable {flag}") from None
