@@ -205,13 +205,14 @@ def planned_generations(folder: Path, done: int) -> int:
                          f"JSON a run writes, with \"generations\": N") from None
 
 
-def replications(out_dir: Path, exp: str) -> list:
-    """Every replication of `exp` under `out_dir` that has finished a generation."""
+def replications(out_dir: Path, exp: str, only: str | None = None) -> list:
+    """Every replication of `exp` under `out_dir` that has finished a generation (`only`: the
+    one seed-* folder of that name, so that a damaged neighbour does not stop it)."""
     curves = []
     def by_seed(folder):                 # seed-2 before seed-10
         number = folder.name.removeprefix("seed-")
         return (int(number), "") if number.isdigit() else (math.inf, folder.name)
-    for folder in sorted((out_dir / exp).glob("seed-*"), key=by_seed):
+    for folder in sorted((out_dir / exp).glob(only or "seed-*"), key=by_seed):
         rows = runs.read_stats(folder / "stats.csv")
         if rows:
             curves.append(Replication(folder.name, [int(r[0]) for r in rows],
@@ -522,7 +523,7 @@ def overlay(folders, exp: str | None, out_png: Path) -> Path:
     for k, folder in enumerate(folders):
         where, seed, e = runs_in(folder, exp)
         exps.add(e)
-        curves = [c for c in replications(where.parent, where.name) if seed in (None, c.name)]
+        curves = replications(where.parent, where.name, only=seed)
         colour = f"C{k % 10}"
         for c in curves:
             ax.plot(c.generations, c.success, lw=0.5, color=colour, alpha=0.35)

@@ -173,6 +173,13 @@ def test_a_run_whose_config_is_missing_or_damaged_is_not_plotted(tmp_path, confi
         proc = cli("--plot", where, "--out", tmp_path / "pictures", ok=False)
         assert proc.returncode == 2 and said in proc.stderr and "Traceback" not in proc.stderr
     assert not (tmp_path / "pictures" / "overlay.png").exists()
+    neighbour = tmp_path / "seed-2"                 # a sound replication beside the damaged one
+    neighbour.mkdir()
+    (neighbour / "stats.csv").write_text((folder / "stats.csv").read_text())
+    (neighbour / "config.json").write_text(json.dumps({"exp": "4.1", "physics": {},
+                                                       "generations": 1}))
+    cli("--plot", neighbour, "--out", tmp_path / "pictures")
+    assert (tmp_path / "pictures" / "overlay.png").stat().st_size > 1000
 
 
 def test_bad_genome_files_are_refused(run_dir, tmp_path):
