@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
+import os
 import signal
 import sys
 from pathlib import Path
@@ -280,6 +281,9 @@ def main(argv=None) -> int:
     except UsageError as e:
         print(f"grasp.py: error: {e}", file=sys.stderr)
         return 2
+    except BrokenPipeError:     # the reader of the output stopped (| head): stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())   # signal docs advise
+        return 1
     except OSError as e:        # the disk, not the code: a file that could not be read or written
         where = f"{e.filename}: " if e.filename else ""
         kept = (" (the checkpoint of the last finished generation is kept: the same command "

@@ -314,6 +314,18 @@ def test_a_file_the_disk_refuses_is_named_without_a_traceback(monkeypatch, capsy
     assert capsys.readouterr().err.endswith("No space left on device\n")
 
 
+def test_output_read_only_in_part_ends_quietly():
+    """`python grasp.py --replay FILE | head -1`: the reader leaves, the replay stops, no trace."""
+    proc = subprocess.Popen([sys.executable, str(ROOT / "grasp.py"), "--replay",
+                             ROOT / "results" / "best-4.1.npz", "--test-trials", "1000"],
+                            stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    assert proc.stdout.readline().startswith("trial   0")
+    proc.stdout.close()
+    assert proc.wait(timeout=300) == 1
+    assert proc.stderr.read() == ""
+
+
 def test_ctrl_c_keeps_a_checkpoint_that_resumes(tmp_path):
     """SIGINT to the whole process group, as a terminal's Ctrl-C sends it, with 2 workers."""
     import os
