@@ -34,6 +34,7 @@ import grasp
 import network
 import runs
 import world
+from cli import whole
 
 ROOT = Path(__file__).resolve().parent
 BEFORE = dict(solver_iterations=50, near_pairs_only=False)   # the settings of every run until 2026-12-17
@@ -247,9 +248,11 @@ def evaluation_figures(n_genomes, trials, repeats):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--repeats", type=int, default=3, help="repetitions per figure (default 3)")
-    p.add_argument("--genomes", type=int, default=16, help="genomes per throughput run (default 16)")
-    p.add_argument("--trials", type=int, default=4, help="trials per genome in part 3 (default 4)")
+    count = whole(1)                     # grasp.py's check: a whole number, at least 1
+    p.add_argument("--repeats", type=count, default=3, help="repetitions per figure (default 3)")
+    p.add_argument("--genomes", type=count, default=16,
+                   help="genomes per throughput run (default 16)")
+    p.add_argument("--trials", type=count, default=4, help="trials per genome in part 3 (default 4)")
     args = p.parse_args()
     print(f"PyBullet DIRECT, {world.TIME_STEP * 1000:.0f} ms steps; settings before: {BEFORE}; "
           f"now: {NOW}")

@@ -233,6 +233,15 @@ def test_bad_arguments_get_clear_messages(args, message):
     assert proc.returncode == 2 and message in proc.stderr
 
 
+@pytest.mark.parametrize("flag", ["--repeats", "--genomes", "--trials"])
+def test_the_benchmark_refuses_a_count_below_one_before_it_starts(flag):
+    proc = subprocess.run([sys.executable, str(ROOT / "benchmark.py"), flag, "0"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert f"argument {flag}: expected a number of at least 1, got 0" in proc.stderr
+    assert proc.stdout == ""
+
+
 def test_world_flags_reach_the_physics_of_every_replication():
     args = command_line.parser().parse_args(["--exp", "4.1", "--replications", "2", "--friction", "1.0",
                                       "--base-twist", "200", "--motor-gain", "5",
