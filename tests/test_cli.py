@@ -303,15 +303,22 @@ def test_a_picture_into_a_file_named_as_the_output_folder_is_refused(tmp_path, a
     assert f"cannot write to {blocker / 'pictures'} ({blocker} is a file, not a folder); " \
            "choose a writable --out" in proc.stderr
     assert blocker.read_text() == "kept"
+
+
+def test_a_picture_or_a_plot_given_a_file_for_a_folder_is_refused(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("kept")
     proc = cli("--picture", blocker / "figure-3.png", ok=False)
     assert proc.returncode == 2 and "choose a writable --picture" in proc.stderr
     proc = cli("--plot", blocker, ok=False)
     assert proc.returncode == 2 and f"{blocker}: a file, not a folder" in proc.stderr
+    assert blocker.read_text() == "kept"
 
 
 def test_a_file_the_disk_refuses_is_named_without_a_traceback(monkeypatch, capsys):
     def full(*args):
         raise OSError(28, "No space left on device", "runs/4.1/seed-1/checkpoint.npz.tmp")
+    monkeypatch.setattr(command_line.signal, "signal", lambda *a: None)   # pytest's stay
     monkeypatch.setattr(command_line, "run_experiment", full)
     assert command_line.main(["--exp", "4.1", "--quick"]) == 1
     said = capsys.readouterr().err
@@ -319,7 +326,7 @@ def test_a_file_the_disk_refuses_is_named_without_a_traceback(monkeypatch, capsy
                     "device (the checkpoint of the last finished generation is kept: the same "
                     "command resumes it)\n")
     monkeypatch.setattr(figures, "main", full)
-    assert command_line.main(["--replay", "results/best-4.1.npz"]) == 1
+    assert command_line.main(["--replay", str(ROOT / "results" / "best-4.1.npz")]) == 1
     assert capsys.readouterr().err.endswith("No space left on device\n")
 
 
@@ -327,8 +334,7 @@ def test_output_read_only_in_part_ends_quietly():
     """`python grasp.py --replay FILE | head -1`: the reader leaves, the replay stops, no trace."""
     proc = subprocess.Popen([sys.executable, str(ROOT / "grasp.py"), "--replay",
                              ROOT / "results" / "best-4.1.npz", "--test-trials", "1000"],
-                            stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     assert proc.stdout.readline().startswith("trial   0")
     proc.stdout.close()
     assert proc.wait(timeout=300) == 1
