@@ -114,8 +114,9 @@ def parser() -> argparse.ArgumentParser:
                    "once a trial, or each touch after 0.1 s apart (a vibrating finger's "
                    "re-touches are one collision)")
     g.add_argument("--draw", choices=DRAWS, default=Setup.draw, help="A6, training trials: "
-                   "one random draw a generation shared by all (default), or each "
-                   "individual its own (screened: grasped in fewer seeds, RESULTS.md)")
+                   "one random draw a generation shared by all (default), each "
+                   "individual its own (screened: grasped in fewer seeds, RESULTS.md), or one "
+                   "draw for the whole run (piloted)")
     g.add_argument("--gp", choices=GP_READINGS, default=Setup.gp, help="A7, when a trial counts "
                    "as grasped: the paper's test at the last step and held by the robot at every "
                    "step after the plane went (default), or the paper's test alone")

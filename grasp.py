@@ -203,16 +203,20 @@ def draw_trials(section: str, rng: np.random.Generator, n: int) -> list:
 TEST_SEED = 2004    # the 100 test trials: the same for every generation and replication (A6)
 
 # A6: how an individual's training trials are drawn, for --draw (§4.1: "randomly chosen in
-# each trial" reads either way). "shared": one draw a generation for all, the default, kept
-# by the science issue's screening; "individual": each individual meets trials of its own,
-# from a stream of (seed, generation, its index), which grasped in fewer seeds (RESULTS.md).
-DRAWS = ("shared", "individual")
+# each trial" reads any of these ways). "shared": one draw a generation for all, the default,
+# kept by the science issue's screening; "individual": each individual meets trials of its
+# own, from a stream of (seed, generation, its index), which grasped in fewer seeds;
+# "fixed": one draw for the whole replication, met by every individual of every generation,
+# so that a child meets the trial its parent grasped (piloted, RESULTS.md).
+DRAWS = ("shared", "individual", "fixed")
 
 
 def training_trials(setup, generation: int, individual: int) -> tuple:
     """The trials `individual` (its index in the population) meets in `generation` (A6)."""
     if setup.draw == "shared":
         key = [setup.seed, generation, 2]
+    elif setup.draw == "fixed":
+        key = [setup.seed, 4]
     else:
         key = [setup.seed, generation, 3, individual]
     return _drawn(setup.exp, tuple(key), setup.trials)
@@ -248,7 +252,7 @@ class Setup:
     nc: str = "onsets"          # A5: NC counts each new touch of a finger segment ("onsets"),
                                 # finger segments on the object every step ("steps") or once a
                                 # trial ("segments")
-    draw: str = "shared"        # A6: one draw of trials a generation for all, or "individual"
+    draw: str = "shared"        # A6: one draw of trials a generation for all; "individual", "fixed"
     gp: str = "held"            # A7: GP needs the object held after the plane went ("held"),
                                 # or only §3.2's test at the last step ("end")
 

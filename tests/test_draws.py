@@ -1,7 +1,7 @@
 """A6: by default one draw of trials a generation for every individual (the screening kept
 it); as an option each individual meets trials of its own ("randomly chosen in each trial",
-§4.1), drawn from (seed, generation, its index) and nothing else; the test trials are fixed,
-and --test-seed draws others."""
+§4.1), drawn from (seed, generation, its index) and nothing else, or one draw for the whole
+run; the test trials are fixed, and --test-seed draws others."""
 import dataclasses
 
 import grasp
@@ -53,3 +53,14 @@ def test_trials_of_their_own_give_the_same_run_with_1_and_2_workers(tmp_path):
         with open(tmp_path / str(workers) / "stats.csv") as f:
             rows[workers] = [r[:-1] for r in csv.reader(f)]         # all but the seconds
     assert len(rows[1]) == 3 and rows[1] == rows[2]
+
+
+def test_the_fixed_draw_gives_every_generation_the_same_trials():
+    fixed = dataclasses.replace(SETUP, draw="fixed")
+    a = grasp.training_trials(fixed, 0, 0)
+    assert a == grasp.training_trials(fixed, 9, 4)               # any generation, any individual
+    assert a != grasp.training_trials(dataclasses.replace(fixed, seed=8), 0, 0)
+    assert a != grasp.training_trials(SETUP, 0, 0)               # not the shared draw's first
+    assert a != grasp.test_trials("4.1", 20)                     # nor the test trials
+    shapes = [t.shape for t in a]
+    assert shapes.count("cube") == shapes.count("sphere") == 10
