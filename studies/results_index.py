@@ -23,6 +23,9 @@ ABOUT = {   # what each folder is, in a few words (RESULTS.md has the rest)
            "0-19 are the screening's baseline (a)",
     "4.2": "§4.2 as reported: its rerun under today's defaults, 10 replications (RESULTS.md)",
     "4.3": "§4.3 as reported: its rerun under today's defaults, 10 replications (RESULTS.md)",
+    "screening/draw-fixed/4.1": "a pilot: one draw of training trials for the whole run "
+                                "(A6), on seeds 3, 5, 8 and 9, those the baseline held at 0% "
+                                "at generation 19 (RESULTS.md)",
     "screening/gravity-0.5/4.1": "a pilot for one more candidate, A1's gravity at 0.5 m/s^2, "
                                  "on the two seeds the baseline never grasped (RESULTS.md)",
     "screening/nc-steps/4.1": "a pilot: (c)'s NC per step on the baseline's shared draw, on "
