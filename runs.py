@@ -98,6 +98,25 @@ def load_genome(path) -> tuple:
     return genome, setup
 
 
+def code_history(folder: Path) -> list:
+    """[(code version, first generation, last generation), ...] of a replication, read from
+    its genome files, each of which records the code that evaluated its generation: the
+    record of a run resumed under newer code, where config.json names only the code that
+    started it. A span runs from the first to the last genome file of its version (a
+    variant may keep only some); generations without a readable one are left out."""
+    history = []
+    for path in sorted(folder.glob("genomes/gen-*.npz")):
+        try:
+            generation, version = int(path.stem[4:]), load_genome(path)[1].get("code_version")
+        except (ValueError, UsageError):
+            continue
+        if history and history[-1][0] == version:
+            history[-1] = (version, history[-1][1], generation)
+        else:
+            history.append((version, generation, generation))
+    return history
+
+
 # Settings added after runs were already on disk, with the value every run made before them
 # used. A record without one is read with this value, never with today's default (the
 # default of nc changed after runs without it had been recorded).

@@ -1,5 +1,6 @@
 """Write results/README.md: one line for every run folder under results/, with the command
-that resumes (or, for a finished run, reports) it, how far it got, and its figure.
+that resumes (or, for a finished run, reports) it, how far it got, and its figure; then,
+from the genome files, the code versions of each replication resumed under newer code.
 
 The command is worked out from each replication's config.json: every recorded setting that
 differs from today's default for its experiment becomes the flag that sets it, so the line
@@ -106,14 +107,28 @@ def line(out_dir: Path, exp_dir: Path) -> str:
     return f"| `{name}` | {about} | `{' '.join(command.split())}` | {status} | {figures} |"
 
 
+def versions(exp_dir: Path) -> str:
+    """A line for each of a folder's replications that ran under more than one version of
+    the code, with the generations of each, from its genome files ('' if none did)."""
+    out = []
+    seeds = sorted((p for p in exp_dir.glob("seed-*") if p.is_dir()), key=lambda p: int(p.name[5:]))
+    for seed in seeds:
+        history = runs.code_history(seed)
+        if len(history) > 1:
+            spans = ", ".join(f"{v} {a}-{b}" if a < b else f"{v} {a}" for v, a, b in history)
+            out.append(f"- `{exp_dir.relative_to(ROOT / 'results')}` {seed.name}: {spans}")
+    return "\n".join(out)
+
+
 def main():
     folders = [ROOT / "results" / e for e in ("4.1", "4.2", "4.3")]
     folders += sorted(p for p in (ROOT / "results").glob("*/4.*") if p.is_dir())   # rerun/
     folders += sorted(p for p in (ROOT / "results").glob("*/*/4.*") if p.is_dir())
-    rows = []
+    rows, resumed = [], []
     for exp_dir in folders:
         if list(exp_dir.glob("seed-*/config.json")):
             rows.append(line(exp_dir.parent, exp_dir))
+            resumed.append(versions(exp_dir))
     text = """# What is in results/
 
 Written by `python studies/results_index.py` from each run's config.json and stats.csv.
@@ -126,7 +141,16 @@ genomes a study reads). The shipped controllers are `best-4.1.npz`, `best-4.2.np
 
 | folder | what | command | generations done | figures |
 |---|---|---|---|---|
-""" + "\n".join(rows) + "\n"
+""" + "\n".join(rows) + """
+
+## Runs resumed under newer code
+
+Each genome file records the version of the code (a hash of the sources, as in config.json)
+that evaluated its generation; a run resumed after the code changed shows the versions it
+ran under, with their generations. `python studies/rescore.py` scores the first and the last
+generation of each version again under today's code (results/studies/rescore.csv).
+
+""" + "\n".join(filter(None, resumed)) + "\n"
     (ROOT / "results" / "README.md").write_text(text)
     print(text)
 

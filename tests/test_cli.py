@@ -4,6 +4,7 @@ import dataclasses
 import json
 import multiprocessing
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -410,6 +411,37 @@ def test_the_code_version_is_the_code_that_was_imported(monkeypatch):
     version = runs.code_version()
     monkeypatch.setattr(grasp.Path, "read_bytes", lambda self: b"edited while running")
     assert runs.code_version() == version
+
+
+def test_genome_files_name_the_code_that_made_each_generation_and_rescore_it(
+        run_dir, tmp_path, monkeypatch):
+    """A run resumed under newer code shows both versions, generation by generation, and
+    today's code gives each recorded best its recorded fitness and grasps again."""
+    from studies import rescore
+    folder = tmp_path / "seed-1"
+    shutil.copytree(run_dir / "4.1" / "seed-1", folder)
+    version = runs.code_version()
+    assert runs.code_history(folder) == [(version, 0, 1)]
+    genome, saved = runs.load_genome(folder / "genomes" / "gen-0001.npz")
+    with np.load(folder / "genomes" / "gen-0001.npz") as f:
+        fit, test = float(f["fitness"]), float(f["test_success"])
+    monkeypatch.setattr(runs, "code_version", lambda: "0123456789ab")   # as if resumed later
+    runs.save_genome(folder / "genomes" / "gen-0001.npz", genome, grasp.setup_from_dict(saved),
+                     1, fit, test)
+    history = runs.code_history(folder)
+    assert history == [(version, 0, 0), ("0123456789ab", 1, 1)]
+    assert rescore.picks(history) == [0, 1] and rescore.picks(history, after=1) == [1]
+    for generation in (0, 1):
+        row = rescore.rescore(folder, generation)
+        assert row["same"] and row["rescored_fitness"] == row["recorded_fitness"], row
+    # An edited record is named, and the study's table is not written.
+    stats = folder / "stats.csv"
+    stats.write_text(stats.read_text().replace("\n1,", "\n1,9", 1))
+    monkeypatch.setattr(rescore, "folders", lambda: [(folder, 0)])
+    monkeypatch.setattr(rescore, "CSV", tmp_path / "rescore.csv")
+    with pytest.raises(SystemExit, match=r"stats.csv, line 3: best_fitness 9"):
+        rescore.main()
+    assert not (tmp_path / "rescore.csv").exists()
 
 
 def test_the_overlay_shows_a_folders_longer_mean_when_one_replication_has_just_begun(
