@@ -35,11 +35,11 @@ ABOUT = {   # what each folder is, in a few words (RESULTS.md has the rest)
                                     "generation 1 of the paper's 50), continued to 100 "
                                     "(RESULTS.md, §4.1)",
     "variants/generations-200/4.2": "§4.2's seed 5, a tapper (one grasp, at generation "
-                                    "53, in the paper's 100), continued toward 200 "
+                                    "53, in the paper's 100), continued to 200 "
                                     "(RESULTS.md, §4.2)",
     "variants/generations-300/4.3": "§4.3's seed 8, a tapper (at most 3% of the test "
                                     "cubes in the paper's 150 generations), continued "
-                                    "toward 300 (RESULTS.md, §4.3)",
+                                    "to 300 (RESULTS.md, §4.3)",
     "variants/solver-iterations-50/4.1": "§4.1 as reported until 2026-12-18 "
                                          "(50 solver iterations)",
     "variants/solver-iterations-50/4.2": "§4.2 as reported until 2026-12-19 "
