@@ -209,10 +209,7 @@ def replications(out_dir: Path, exp: str, only: str | None = None) -> list:
     """Every replication of `exp` under `out_dir` that has finished a generation (`only`: the
     one seed-* folder of that name, so that a damaged neighbour does not stop it)."""
     curves = []
-    def by_seed(folder):                 # seed-2 before seed-10
-        number = folder.name.removeprefix("seed-")
-        return (int(number), "") if number.isdigit() else (math.inf, folder.name)
-    for folder in sorted((out_dir / exp).glob(only or "seed-*"), key=by_seed):
+    for folder in [f for f in runs.seed_folders(out_dir / exp) if only in (None, f.name)]:
         rows = runs.read_stats(folder / "stats.csv")
         if rows:
             curves.append(Replication(folder.name, [int(r[0]) for r in rows],

@@ -98,6 +98,14 @@ def load_genome(path) -> tuple:
     return genome, setup
 
 
+def seed_folders(exp_dir: Path) -> list:
+    """The replication folders (seed-<S>) of one experiment's folder, seed 2 before seed 10."""
+    def by_seed(folder):
+        number = folder.name.removeprefix("seed-")
+        return (int(number), "") if number.isdigit() else (float("inf"), folder.name)
+    return sorted((p for p in exp_dir.glob("seed-*") if p.is_dir()), key=by_seed)
+
+
 def code_history(folder: Path) -> list:
     """[(code version, first generation, last generation), ...] of a replication, read from
     its genome files, each of which records the code that evaluated its generation: the

@@ -31,12 +31,13 @@ def picks(history: list, after: int = 0) -> list:
     return sorted(g for g in chosen if g >= after)
 
 
-def rescore(folder: Path, generation: int) -> dict:
-    """One generation's best, scored again: what its records say and what today's code gives."""
+def rescore(folder: Path, generation: int, stats: list) -> dict:
+    """One generation's best, scored again: what its records say (`stats`, the folder's
+    stats.csv rows, which runs.read_stats checked against the genome files) and what today's
+    code gives."""
     genome, saved = runs.load_genome(folder / "genomes" / f"gen-{generation:04d}.npz")
-    with runs.open_npz(folder / "genomes" / f"gen-{generation:04d}.npz") as f:
-        recorded = float(f["fitness"])
-    row = runs.read_stats(folder / "stats.csv")[generation]
+    row = stats[generation]
+    recorded, grasps_recorded = float(row[1]), int(row[3])
     setup = grasp.setup_from_dict(saved)
     if setup.draw == "individual":   # its trials depend on the individual's index, not kept
         raise SystemExit(f"{folder}: trials drawn per individual; its bests cannot be re-scored")
@@ -44,18 +45,16 @@ def rescore(folder: Path, generation: int) -> dict:
     shown = folder.relative_to(ROOT) if folder.is_relative_to(ROOT) else folder
     return {"folder": str(shown), "generation": generation,
             "code_version": saved.get("code_version"), "recorded_fitness": recorded,
-            "recorded_grasps": int(row[3]), "rescored_fitness": fit, "rescored_grasps": grasps,
-            "same": fit == recorded and grasps == int(row[3])}
+            "recorded_grasps": grasps_recorded, "rescored_fitness": fit, "rescored_grasps": grasps,
+            "same": fit == recorded and grasps == grasps_recorded}
 
 
 def folders() -> list:
     """(replication folder, first generation to score) for every run this study checks."""
-    by_seed = lambda p: int(p.name.removeprefix("seed-"))
-    out = [(f, 0) for exp in grasp.EXPERIMENTS
-           for f in sorted((ROOT / "results" / exp).glob("seed-*"), key=by_seed)]
+    out = [(f, 0) for exp in grasp.EXPERIMENTS for f in runs.seed_folders(ROOT / "results" / exp)]
     for exp_dir in sorted((ROOT / "results" / "variants").glob("generations-*/4.*")):
         paper = grasp.EXPERIMENTS[exp_dir.name].generations
-        out += [(f, paper) for f in sorted(exp_dir.glob("seed-*"), key=by_seed)]
+        out += [(f, paper) for f in runs.seed_folders(exp_dir)]
     return out
 
 
@@ -63,8 +62,9 @@ def main():
     rows = []
     try:
         for folder, after in folders():
+            stats = runs.read_stats(folder / "stats.csv")
             for generation in picks(runs.code_history(folder), after):
-                rows.append(rescore(folder, generation))
+                rows.append(rescore(folder, generation, stats))
                 print(rows[-1], flush=True)
     except runs.UsageError as e:        # a damaged stats.csv or genome file: named, not traced
         raise SystemExit(str(e)) from None

@@ -78,8 +78,7 @@ def flags(config: dict) -> list:
 
 
 def line(out_dir: Path, exp_dir: Path) -> str:
-    seeds = sorted((p for p in exp_dir.glob("seed-*") if p.is_dir()),     # not seed-1.log
-                   key=lambda p: int(p.name[5:]))
+    seeds = runs.seed_folders(exp_dir)
     configs = [json.loads((s / "config.json").read_text()) for s in seeds]
     done = [len(runs.read_stats(s / "stats.csv")) for s in seeds]
     planned = [c["generations"] for c in configs]
@@ -111,8 +110,7 @@ def versions(exp_dir: Path) -> str:
     """A line for each of a folder's replications that ran under more than one version of
     the code, with the generations of each, from its genome files ('' if none did)."""
     out = []
-    seeds = sorted((p for p in exp_dir.glob("seed-*") if p.is_dir()), key=lambda p: int(p.name[5:]))
-    for seed in seeds:
+    for seed in runs.seed_folders(exp_dir):
         history = runs.code_history(seed)
         if len(history) > 1:
             spans = ", ".join(f"{v} {a}-{b}" if a < b else f"{v} {a}" for v, a, b in history)

@@ -432,7 +432,7 @@ def test_genome_files_name_the_code_that_made_each_generation_and_rescore_it(
     assert history == [(version, 0, 0), ("0123456789ab", 1, 1)]
     assert rescore.picks(history) == [0, 1] and rescore.picks(history, after=1) == [1]
     for generation in (0, 1):
-        row = rescore.rescore(folder, generation)
+        row = rescore.rescore(folder, generation, runs.read_stats(folder / "stats.csv"))
         assert row["same"] and row["rescored_fitness"] == row["recorded_fitness"], row
     # An edited record is named, and the study's table is not written.
     stats = folder / "stats.csv"
