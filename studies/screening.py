@@ -46,6 +46,9 @@ CANDIDATES = {
           "(b) with NC counted per step"),
     "d": ("screening/draw-individual-nc-collisions", ["--draw", "individual", "--nc", "collisions"],
           "(b) with NC counting touches 0.1 s apart"),
+    # added 2026-12-25, after a pilot on the four seeds (a) held at 0% at generation 20
+    "e": ("screening/nc-collisions", ["--draw", "shared", "--nc", "collisions"],
+          "(a) with NC counting touches 0.1 s apart"),
 }
 GRASPING = 10.0         # % of the test trials at generation 20 that counts as grasping
 WINS_AT_LEAST = 8       # replications of 10 that must grasp for a candidate to be adopted

@@ -23,7 +23,7 @@ def test_runs_go_seed_by_seed_every_candidate_in_turn(tmp_path, monkeypatch):
     monkeypatch.setattr(screening, "OUT", tmp_path)
     write_stats(tmp_path, "a", 1, [0.0] * 20, [0] * 20)           # finished
     write_stats(tmp_path, "b", 1, [0.0] * 7, [0] * 7)             # under way
-    assert screening.queue()[:4] == [("b", 1), ("c", 1), ("d", 1), ("a", 2)]
+    assert screening.queue()[:5] == [("b", 1), ("c", 1), ("d", 1), ("e", 1), ("a", 2)]
     assert len(screening.queue()) == 10 * len(screening.CANDIDATES) - 1
     command = screening.command("c", 3)
     assert command[command.index("--seed") + 1] == "3" and "steps" in command
@@ -62,7 +62,8 @@ def test_a_candidate_is_adopted_only_by_the_issues_rule(tmp_path, monkeypatch):
     finals = {"a": [50.0] * 6 + [0.0] * 4,            # the baseline: mean 30%
               "b": [60.0] * 7 + [0.0] * 3,            # 7 of 10 grasp: not enough
               "c": [40.0] * 8 + [5.0] * 2,            # 8 of 10, mean 33%: adopted
-              "d": [35.0] * 8 + [0.0] * 2}            # 8 of 10, but mean 28%: below (a)
+              "d": [35.0] * 8 + [0.0] * 2,            # 8 of 10, but mean 28%: below (a)
+              "e": [20.0] * 9 + [0.0]}                # 9 of 10, but mean 18%: below (a)
     for name, tests in finals.items():
         for seed, test in enumerate(tests, 1):
             write_stats(tmp_path, name, seed, [0.0] * 19 + [test], [0] * 20)
@@ -119,7 +120,7 @@ def test_a_candidate_the_rule_can_no_longer_adopt_is_dropped(tmp_path, monkeypat
     assert ("a", 4) in screening.queue() and ("b", 1) in screening.queue()
     assert "dropped" in screening.table().splitlines()[-1].split(" | ")[3]
     assert screening.decision().startswith("no decision yet")
-    for name in ("b", "d"):
+    for name in ("b", "d", "e"):
         for seed in (1, 2, 3):
             write_stats(tmp_path, name, seed, [0.0] * 20, [0] * 20)
     assert screening.queue() == []                        # only the baseline is left: decided
@@ -132,7 +133,8 @@ def test_when_none_wins_the_best_is_named_on_the_seeds_all_finished(tmp_path, mo
     finals = {"a": [40.0, 0.0, 5.0, 90.0],      # 1 of 3 (seed 4 is (a)'s alone: not compared)
               "b": [60.0, 0.0, 0.0],            # 1 of 3 grasps, though its mean is the highest
               "c": [20.0, 10.0, 0.0],           # 2 of 3, mean 10%
-              "d": [30.0, 0.0, 10.0]}           # 2 of 3, mean 13.3%: the best
+              "d": [30.0, 0.0, 10.0],           # 2 of 3, mean 13.3%: the best
+              "e": [0.0, 0.0, 0.0]}             # 0 of 3
     for name, tests in finals.items():
         for seed, test in enumerate(tests, 1):
             write_stats(tmp_path, name, seed, [0.0] * 19 + [test], [0] * 20)
@@ -140,7 +142,8 @@ def test_when_none_wins_the_best_is_named_on_the_seeds_all_finished(tmp_path, mo
     assert screening.best() == (
         "keep the best, (d) (b) with NC counting touches 0.1 s apart: on seeds 1, 2, 3 (those "
         "every candidate finished) (a) 1 of 3 at >= 10%, mean 15.0%, (b) 1 of 3 at >= 10%, "
-        "mean 20.0%, (c) 2 of 3 at >= 10%, mean 10.0%, (d) 2 of 3 at >= 10%, mean 13.3%")
+        "mean 20.0%, (c) 2 of 3 at >= 10%, mean 10.0%, (d) 2 of 3 at >= 10%, mean 13.3%, "
+        "(e) 0 of 3 at >= 10%, mean 0.0%")
     write_stats(tmp_path, "a", 2, [0.0] * 19 + [10.0], [0] * 20)   # 2 of 3, mean 18.3%: kept
     assert screening.best().startswith("keep the best, (a) ")
     for name in ("b", "c", "d"):                          # all but the baseline dropped
@@ -154,7 +157,8 @@ def test_the_ones_left_are_then_compared_on_the_further_seeds_they_ran(tmp_path,
     finals = {"a": [40.0, 0.0, 30.0, 20.0, 15.0],     # on seeds 1-3: 2 of 3, as (c)
               "b": [0.0, 0.0, 50.0],                  # 1 of 3: out in the first round
               "c": [90.0, 0.0, 80.0, 0.0, 0.0],       # its mean leads on 1-3, not on 1-5
-              "d": [0.0, 20.0, 0.0]}
+              "d": [0.0, 20.0, 0.0],
+              "e": [0.0, 0.0, 0.0]}
     for name, tests in finals.items():
         for seed, test in enumerate(tests, 1):
             write_stats(tmp_path, name, seed, [0.0] * 19 + [test], [0] * 20)

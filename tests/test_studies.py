@@ -399,3 +399,28 @@ def test_regions_refuses_a_missing_file_another_experiment_and_a_damaged_table(
         regions.kept_rows("b.npz")
     table.write_text(",".join(regions.COLUMNS) + "\na.npz,2004,0,1.0,0.0,1\nb.npz,2004,0,1.0,0.0,0\n")
     assert [row["genome"] for row in regions.kept_rows("b.npz")] == ["a.npz"]
+
+
+def test_first_grasps_finds_each_grasp_after_none_and_runs_it_again(tmp_path, monkeypatch):
+    from studies import first_grasps
+    folder = tmp_path / "results" / "4.1" / "seed-4"
+    folder.mkdir(parents=True)
+    rows = [",".join(runs.STATS_HEADER)]
+    rows += [f"{g},{10000 * k},0,{k},0.0,60" for g, k in enumerate([1, 0, 0, 2, 3, 0, 1])]
+    (folder / "stats.csv").write_text("\n".join(rows) + "\n")
+    monkeypatch.setattr(first_grasps, "ROOT", tmp_path)
+    assert [g for _, g, _ in first_grasps.first_grasps("4.1")] == [0, 3, 6]
+    monkeypatch.undo()
+    monkeypatch.setattr(first_grasps, "MUTANTS", 2)
+    event = first_grasps.first_grasps("4.1")[0]          # seed 1's generation 5, as recorded
+    row = first_grasps.measure(event)
+    assert (row["seed"], row["generation"]) == (1, 5)
+    assert row["grasps_today"] == row["recorded_grasps"] > 0
+    assert row["next_best_grasps"] == int(event[2][6][3]) and row["mutants"] == 2
+    assert 0 <= row["children_keeping_all"] <= row["children_keeping_one"] <= 2
+    lost = dict(row, grasps_today=1, next_best_grasps=0, parent_on_next_trials=1,
+                children_keeping_one=1)
+    lines = first_grasps.report([row, lost]).splitlines()
+    assert lines[3].startswith("all: 2 first grasps") and "of its 2 children" in lines[3]
+    assert lines[-1].startswith("1-2 trials, lost next: 1 first grasps") and "held one of the " \
+        "next generation's trials in 1 of 1 (100%)" in lines[-1] and "a mean 50%" in lines[-1]
