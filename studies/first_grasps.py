@@ -33,6 +33,7 @@ import ga  # noqa: E402
 import grasp  # noqa: E402
 import runs  # noqa: E402
 from studies import write_csv  # noqa: E402
+from studies.assignments import outcomes  # noqa: E402
 from world import World  # noqa: E402
 
 EXPERIMENTS = ("4.1", "4.2", "4.3")
@@ -54,13 +55,8 @@ def first_grasps(exp: str) -> list:
 
 def held(setup, genome, trials, world) -> list:
     """Which of `trials` (their indices) `genome` holds (A7) in `world`."""
-    got = []
-    for k, trial in enumerate(trials):
-        out = grasp.run_trial(world, grasp.controller_for(setup, genome), trial, setup.steps,
-                              setup.remove_at, setup.experiment.sensors)
-        if out.gp(setup.gp):
-            got.append(k)
-    return got
+    make = lambda: grasp.controller_for(setup, genome)
+    return [k for k, out in enumerate(outcomes(setup, make, trials, world)) if out.gp(setup.gp)]
 
 
 def measure(event) -> dict:
