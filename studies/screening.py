@@ -22,6 +22,7 @@ other seeds are not run (a run of it still going is stopped), and once every can
 the baseline is dropped the screening is decided and the baseline stops too.
 """
 import argparse
+import itertools
 import signal
 import subprocess
 import sys
@@ -195,8 +196,8 @@ def decision() -> str:
         return (f"no candidate wins: each had {len(SEEDS) - WINS_AT_LEAST + 1} or more seeds "
                 f"below {GRASPING:g}% at gen {GENERATIONS - 1} (the {GENERATIONS}th); {best()}")
     if any(len(finals(n)) < len(SEEDS) for n in alive):
-        unfinished = {n: len(SEEDS) - len(finals(n)) for n in alive}
-        return f"no decision yet: seeds still to finish {unfinished}"
+        unfinished = [f"({n}) {len(SEEDS) - len(finals(n))}" for n in alive]
+        return f"no decision yet: seeds still to finish {', '.join(unfinished)}"
     mean = {n: sum(finals(n)) / len(SEEDS) for n in alive}
     winners = [n for n in alive if n != BASELINE and mean[n] > mean[BASELINE]
                and grasping(finals(n)) >= WINS_AT_LEAST]
@@ -207,44 +208,53 @@ def decision() -> str:
 
 
 def best() -> str:
-    """The candidate to keep when none wins (item 3), so that each comparison is on seeds that
-    both sides finished: first on the seeds every candidate finished, those with the most
-    replications at >= GRASPING stay; then the same again on the seeds those finished, which
-    are more once the others were dropped; until one is left, or those left finished no more
-    seeds than the round just done, when the higher mean decides. A tie keeps the earlier
-    candidate: the baseline first."""
+    """The candidate to keep when none wins (item 3). Every two candidates are compared on the
+    seeds both finished, so that those run further are judged on their further seeds too:
+    more replications at >= GRASPING wins, then the higher mean. The one that wins against
+    the most others is kept; a tie keeps the earlier candidate, the baseline first. (Until
+    2026-12-25 the comparisons were made in rounds, on the seeds every candidate in the round
+    had finished, and one left alone after the first round was kept without meeting the others
+    on their further seeds: RESULTS.md, the screening.)"""
     def finished(names):
         return [seed for seed in SEEDS if all(done(n, seed) >= GENERATIONS for n in names)]
-    names, said = list(CANDIDATES), []
-    seeds = finished(names)
-    if not seeds:
+
+    def scores(pair):
+        seeds = finished(pair)
+        tests = {n: [row(n, seed)[1] for seed in seeds] for n in pair}
+        return seeds, {n: (grasping(t), sum(t) / len(t)) for n, t in tests.items()}
+
+    def said(pair):
+        seeds, score = scores(pair)
+        return (f"({pair[0]}) against ({pair[1]}) on seeds {', '.join(map(str, seeds))}: "
+                + ", ".join(f"({n}) {k} of {len(seeds)} at >= {GRASPING:g}%, mean {m:.1f}%"
+                            for n, (k, m) in score.items()))
+    names = list(CANDIDATES)
+    if not finished(names):                 # then every two share a seed
         return "no seed that every candidate finished, so no best yet"
-    while True:
-        scores = {}
-        for n in names:
-            tests = [row(n, seed)[1] for seed in seeds]
-            scores[n] = (grasping(tests), sum(tests) / len(tests))
-        said.append(f"on seeds {', '.join(map(str, seeds))} (those "
-                    + ("every candidate" if len(names) == len(CANDIDATES)
-                       else ", ".join(f"({n})" for n in names))
-                    + " finished) " + ", ".join(
-                        f"({n}) {k} of {len(seeds)} at >= {GRASPING:g}%, mean {m:.1f}%"
-                        for n, (k, m) in scores.items()))
-        most = max(k for k, m in scores.values())
-        stay = [n for n in names if scores[n][0] == most]
-        if len(stay) == 1 or finished(stay) == seeds:
-            keep = max(stay, key=lambda n: scores[n])   # max keeps the first of equals
-            return f"keep the best, ({keep}) {CANDIDATES[keep][2]}: " + "; then ".join(said)
-        names, seeds = stay, finished(stay)
+    wins = dict.fromkeys(names, 0)
+    for pair in itertools.combinations(names, 2):
+        score = scores(pair)[1]
+        if score[pair[0]] != score[pair[1]]:
+            wins[max(pair, key=score.get)] += 1
+    keep = max(names, key=wins.get)                   # max keeps the first of equals
+    return (f"keep the best, ({keep}) {CANDIDATES[keep][2]}, which wins against "
+            f"{wins[keep]} of the {len(names) - 1} others (" + ", ".join(
+                f"({n}) {wins[n]}" for n in names if n != keep) + "), each two compared on "
+            "the seeds both finished: " + "; ".join(
+                said(tuple(sorted((keep, n), key=names.index))) for n in names if n != keep))
 
 
 def left(parallel: int = 2) -> str:
     """What is left to run, and how long that is at the pace of the generations run so far
-    (stats.csv's seconds column, each measured on one core with the other one busy too)."""
+    (stats.csv's seconds column, each measured on one core with the other one busy too): the
+    pace of the candidates still to run where they have run any, as candidates differ."""
     jobs = queue()
     generations = sum(GENERATIONS - done(*job) for job in jobs)
-    seconds = [float(r[5]) for n in CANDIDATES for seed in SEEDS
-               for r in runs.read_stats(folder(n, seed) / "stats.csv")[:GENERATIONS]]
+
+    def pace(names):
+        return [float(r[5]) for n in names for seed in SEEDS
+                for r in runs.read_stats(folder(n, seed) / "stats.csv")[:GENERATIONS]]
+    seconds = pace({n for n, seed in jobs}) or pace(CANDIDATES)
     if not jobs or not seconds:
         return f"left: {len(jobs)} runs"
     hours = generations * sum(seconds) / len(seconds) / parallel / 3600

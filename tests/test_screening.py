@@ -11,11 +11,11 @@ from studies import screening
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def write_stats(out, name, seed, tests, grasps):
+def write_stats(out, name, seed, tests, grasps, seconds=60.0):
     folder = out / screening.CANDIDATES[name][0] / "4.1" / f"seed-{seed}"
     folder.mkdir(parents=True, exist_ok=True)
     rows = [",".join(runs.STATS_HEADER)]
-    rows += [f"{g},{10000 * k},0,{k},{t},60" for g, (t, k) in enumerate(zip(tests, grasps))]
+    rows += [f"{g},{10000 * k},0,{k},{t},{seconds}" for g, (t, k) in enumerate(zip(tests, grasps))]
     (folder / "stats.csv").write_text("\n".join(rows) + "\n")
 
 
@@ -58,7 +58,8 @@ def test_a_run_continued_past_generation_20_is_judged_at_generation_20(tmp_path,
 def test_a_candidate_is_adopted_only_by_the_issues_rule(tmp_path, monkeypatch):
     monkeypatch.setattr(screening, "OUT", tmp_path)
     monkeypatch.setattr(screening, "SEEDS", range(1, 11))
-    assert screening.decision().startswith("no decision yet")
+    assert screening.decision() == ("no decision yet: seeds still to finish "
+                                    + ", ".join(f"({n}) 10" for n in screening.CANDIDATES))
     finals = {"a": [50.0] * 6 + [0.0] * 4,            # the baseline: mean 30%
               "b": [60.0] * 7 + [0.0] * 3,            # 7 of 10 grasp: not enough
               "c": [40.0] * 8 + [5.0] * 2,            # 8 of 10, mean 33%: adopted
@@ -140,10 +141,13 @@ def test_when_none_wins_the_best_is_named_on_the_seeds_all_finished(tmp_path, mo
             write_stats(tmp_path, name, seed, [0.0] * 19 + [test], [0] * 20)
     write_stats(tmp_path, "b", 4, [50.0] * 12, [0] * 12)          # unfinished: not compared
     assert screening.best() == (
-        "keep the best, (d) (b) with NC counting touches 0.1 s apart: on seeds 1, 2, 3 (those "
-        "every candidate finished) (a) 1 of 3 at >= 10%, mean 15.0%, (b) 1 of 3 at >= 10%, "
-        "mean 20.0%, (c) 2 of 3 at >= 10%, mean 10.0%, (d) 2 of 3 at >= 10%, mean 13.3%, "
-        "(e) 0 of 3 at >= 10%, mean 0.0%")
+        "keep the best, (d) (b) with NC counting touches 0.1 s apart, which wins against 4 of "
+        "the 4 others ((a) 1, (b) 2, (c) 3, (e) 0), each two compared on the seeds both "
+        "finished: (a) against (d) on seeds 1, 2, 3: (a) 1 of 3 at >= 10%, mean 15.0%, (d) 2 of "
+        "3 at >= 10%, mean 13.3%; (b) against (d) on seeds 1, 2, 3: (b) 1 of 3 at >= 10%, mean "
+        "20.0%, (d) 2 of 3 at >= 10%, mean 13.3%; (c) against (d) on seeds 1, 2, 3: (c) 2 of 3 "
+        "at >= 10%, mean 10.0%, (d) 2 of 3 at >= 10%, mean 13.3%; (d) against (e) on seeds 1, "
+        "2, 3: (d) 2 of 3 at >= 10%, mean 13.3%, (e) 0 of 3 at >= 10%, mean 0.0%")
     write_stats(tmp_path, "a", 2, [0.0] * 19 + [10.0], [0] * 20)   # 2 of 3, mean 18.3%: kept
     assert screening.best().startswith("keep the best, (a) ")
     for name in ("b", "c", "d"):                          # all but the baseline dropped
@@ -152,7 +156,7 @@ def test_when_none_wins_the_best_is_named_on_the_seeds_all_finished(tmp_path, mo
     assert screening.decision().endswith(screening.best())
 
 
-def test_the_ones_left_are_then_compared_on_the_further_seeds_they_ran(tmp_path, monkeypatch):
+def test_two_candidates_are_compared_on_all_the_seeds_both_ran(tmp_path, monkeypatch):
     monkeypatch.setattr(screening, "OUT", tmp_path)
     finals = {"a": [40.0, 0.0, 30.0, 20.0, 15.0],     # on seeds 1-3: 2 of 3, as (c)
               "b": [0.0, 0.0, 50.0],                  # 1 of 3: out in the first round
@@ -164,8 +168,24 @@ def test_the_ones_left_are_then_compared_on_the_further_seeds_they_ran(tmp_path,
             write_stats(tmp_path, name, seed, [0.0] * 19 + [test], [0] * 20)
     said = screening.best()
     assert said.startswith("keep the best, (a) ")
-    assert said.endswith("then on seeds 1, 2, 3, 4, 5 (those (a), (c) finished) "
-                         "(a) 4 of 5 at >= 10%, mean 21.0%, (c) 2 of 5 at >= 10%, mean 34.0%")
+    assert ("(a) against (c) on seeds 1, 2, 3, 4, 5: (a) 4 of 5 at >= 10%, mean 21.0%, "
+            "(c) 2 of 5 at >= 10%, mean 34.0%") in said
+
+
+def test_the_best_of_seeds_all_ran_meets_the_others_on_their_further_seeds(tmp_path, monkeypatch):
+    monkeypatch.setattr(screening, "OUT", tmp_path)
+    monkeypatch.setattr(screening, "CANDIDATES", {n: screening.CANDIDATES[n] for n in "ace"})
+    finals = {"a": [0.0, 0.0, 0.0] + [30.0] * 7,      # 7 of 10, none on seeds 1-3
+              "c": [0.0] * 5,                         # seeds 1-5 only: 0 of 5
+              "e": [10.0] * 3 + [0.0] * 7}            # leads on 1-3, the seeds all finished
+    for name, tests in finals.items():
+        for seed, test in enumerate(tests, 1):
+            write_stats(tmp_path, name, seed, [0.0] * 19 + [test], [0] * 20)
+    said = screening.best()
+    assert said.startswith("keep the best, (a) one shared draw a generation (the baseline), "
+                           "which wins against 2 of the 2 others ((c) 0, (e) 1)")
+    assert said.endswith("(a) against (e) on seeds 1, 2, 3, 4, 5, 6, 7, 8, 9, 10: (a) 7 of 10 "
+                         "at >= 10%, mean 21.0%, (e) 3 of 10 at >= 10%, mean 3.0%")
 
 
 def test_a_run_of_a_dropped_candidate_is_stopped(tmp_path, monkeypatch):
@@ -194,3 +214,13 @@ def test_what_is_left_is_timed_at_the_pace_so_far(tmp_path, monkeypatch):
     assert screening.left(2) == (f"left: {runs_left} runs, {generations} generations; at 60 s "
                                  f"a generation (the mean so far), about "
                                  f"{generations * 60 / 2 / 3600:.0f} h with 2 at a time")
+
+
+def test_what_is_left_is_timed_at_the_pace_of_what_is_left(tmp_path, monkeypatch):
+    monkeypatch.setattr(screening, "OUT", tmp_path)
+    for seed in range(1, 11):                                    # (a), 60 s a generation: done
+        write_stats(tmp_path, "a", seed, [0.0] * 20, [0] * 20)
+    monkeypatch.setattr(screening, "CANDIDATES", {n: screening.CANDIDATES[n] for n in "ab"})
+    write_stats(tmp_path, "b", 1, [0.0] * 20, [0] * 20, seconds=120.0)
+    assert screening.left(1) == (f"left: 9 runs, 180 generations; at 120 s a generation "
+                                 f"(the mean so far), about 6 h with 1 at a time")
