@@ -128,7 +128,7 @@ def test_a_candidate_the_rule_can_no_longer_adopt_is_dropped(tmp_path, monkeypat
     assert screening.decision().startswith("no candidate wins")
 
 
-def test_when_none_wins_the_best_is_named_on_the_seeds_all_finished(tmp_path, monkeypatch):
+def test_when_none_wins_the_one_that_wins_most_comparisons_is_kept(tmp_path, monkeypatch):
     monkeypatch.setattr(screening, "OUT", tmp_path)
     assert screening.best() == "no seed that every candidate finished, so no best yet"
     finals = {"a": [40.0, 0.0, 5.0, 90.0],      # 1 of 3 (seed 4 is (a)'s alone: not compared)
@@ -159,7 +159,7 @@ def test_when_none_wins_the_best_is_named_on_the_seeds_all_finished(tmp_path, mo
 def test_two_candidates_are_compared_on_all_the_seeds_both_ran(tmp_path, monkeypatch):
     monkeypatch.setattr(screening, "OUT", tmp_path)
     finals = {"a": [40.0, 0.0, 30.0, 20.0, 15.0],     # on seeds 1-3: 2 of 3, as (c)
-              "b": [0.0, 0.0, 50.0],                  # 1 of 3: out in the first round
+              "b": [0.0, 0.0, 50.0],                  # 1 of 3
               "c": [90.0, 0.0, 80.0, 0.0, 0.0],       # its mean leads on 1-3, not on 1-5
               "d": [0.0, 20.0, 0.0],
               "e": [0.0, 0.0, 0.0]}
