@@ -14,8 +14,8 @@ each in the reported runs (results/4.1, 4.2, 4.3), this study runs that best aga
   very trial?
 
 and writes results/studies/first_grasps.csv (a row a first grasp) and prints the totals
-against what the next generation's best did. Its children meet new trials, so the two
-measures bound what the draw and the mutation each take away. Run from the repository root
+against what the next generation's best did. The children are not run on new trials (about
+ten times the cost), so the two measures bound what the draw and the mutation each take away. Run from the repository root
 (about 15 minutes on 2 cores; --workers 1 for one):
 
     python studies/first_grasps.py
@@ -39,6 +39,7 @@ from world import World  # noqa: E402
 EXPERIMENTS = ("4.1", "4.2", "4.3")
 MUTANTS = 100       # children of each first grasper, each run on the trials it held
 MUTANT_STREAM = 5   # their random stream is (seed, generation, this): not one evolution used
+COPIES = 5          # the children each parent has in the next generation (§3.2: 5 copies each)
 CSV = ROOT / "results" / "studies" / "first_grasps.csv"
 
 
@@ -64,7 +65,7 @@ def measure(event) -> dict:
     genome, saved = runs.load_genome(folder / "genomes" / f"gen-{generation:04d}.npz")
     setup = grasp.setup_from_dict(saved)
     world = World(setup.physics)
-    own = grasp.training_trials(setup, generation, 0)
+    own = grasp.training_trials(setup, generation, 0)   # shared draw (A6): every individual's
     grasped = held(setup, genome, own, world)
     last = generation + 1 >= len(stats)
     next_trials = None if last else grasp.training_trials(setup, generation + 1, 0)
@@ -94,7 +95,7 @@ def summary(name: str, rows: list) -> str:
     regrasped = sum(r["next_best_grasps"] > 0 for r in later)
     parent = sum(r["parent_on_next_trials"] > 0 for r in later)
     keep = [r["children_keeping_one"] / r["mutants"] for r in rows]
-    five = np.mean([1 - (1 - p) ** 5 for p in keep])
+    five = np.mean([1 - (1 - p) ** COPIES for p in keep])
     same = sum(r["grasps_today"] == r["recorded_grasps"] for r in rows)
     return (f"{name}: {len(rows)} first grasps ({same} hold today as many training trials as "
             f"recorded); the next generation's best grasped again after "
@@ -102,7 +103,7 @@ def summary(name: str, rows: list) -> str:
             f"next generation's trials in {share(parent, len(later))}; a mean "
             f"{100 * np.mean(keep):.0f}% (median {100 * np.median(keep):.0f}%) of its "
             f"{rows[0]['mutants']} children keep one of the trials it held, so that at least "
-            f"one of 5 would in {100 * five:.0f}% on average")
+            f"one of {COPIES} would in {100 * five:.0f}% on average")
 
 
 def report(rows: list) -> str:
